@@ -1,0 +1,116 @@
+//! Command-line adapter: parses arguments, reads files, formats results. The only module with I/O.
+
+mod coefficients;
+mod plot;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::ffi::OsString;
+use std::path::PathBuf;
+
+use crate::error::{InputError, SolveError};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "tiltpad",
+    version,
+    about = "Tilting-pad journal bearings: equilibrium and frequency-dependent coefficients"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Static equilibrium and dynamic coefficients (KC-reduced at each frequency, and synchronous).
+    Coefficients(coefficients::Args),
+}
+
+/// Output format of a command.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    Json,
+    Csv,
+    Table,
+}
+
+/// Why a command failed: bad input (exit code 2) or a computation that failed (exit code 1).
+#[derive(Debug)]
+pub enum Failure {
+    Input(InputError),
+    Solve(SolveError),
+    Io(String),
+}
+
+impl From<InputError> for Failure {
+    fn from(e: InputError) -> Self {
+        Failure::Input(e)
+    }
+}
+
+impl From<SolveError> for Failure {
+    fn from(e: SolveError) -> Self {
+        match e {
+            SolveError::Invalid(i) => Failure::Input(i),
+            other => Failure::Solve(other),
+        }
+    }
+}
+
+/// Run the CLI; returns the process exit code.
+pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    let result = match cli.command {
+        Command::Coefficients(a) => coefficients::run(&a),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(Failure::Input(e)) => {
+            eprintln!("error: {e}");
+            2
+        }
+        Err(Failure::Solve(e)) => {
+            eprintln!("error: {e}");
+            1
+        }
+        Err(Failure::Io(e)) => {
+            eprintln!("error: {e}");
+            1
+        }
+    }
+}
+
+/// Parse a comma-separated list of non-negative numbers.
+pub(crate) fn parse_list(field: &str, text: &str) -> Result<Vec<f64>, InputError> {
+    text.split(',')
+        .map(|s| {
+            let v: f64 = s.trim().parse().map_err(|_| {
+                InputError::new(
+                    field,
+                    format!("{s:?}"),
+                    "comma-separated numbers, e.g. 0.25,0.5,1,2",
+                )
+            })?;
+            if v.is_finite() && v >= 0.0 {
+                Ok(v)
+            } else {
+                Err(InputError::new(field, v, "finite numbers >= 0"))
+            }
+        })
+        .collect()
+}
+
+pub(crate) fn config_path(p: &PathBuf) -> &std::path::Path {
+    p.as_path()
+}

@@ -1,0 +1,510 @@
+//! The bearing definition file (JSON, SI units) and its validation.
+//!
+//! The file format is a contract shared by the CLI, scripts, tests and the FMU; see the README.
+//! Unknown keys are rejected, and every value outside the model's range is reported with the
+//! field's path, the value and the allowed range.
+
+use serde::Deserialize;
+use std::f64::consts::PI;
+
+use crate::error::{InputError, finite, non_negative, positive};
+use crate::geometry::{Bearing, Cavitation, Grid, PadGeometry, rpm_to_rad_s};
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BearingConfig {
+    #[serde(default)]
+    pub name: Option<String>,
+    /// m
+    pub journal_diameter: f64,
+    /// m, pad axial length
+    pub length: f64,
+    /// m, machined radial clearance Cp
+    pub pad_clearance: f64,
+    pub pads: PadsConfig,
+    /// kg m² about the pivot; 0 = massless pad
+    #[serde(default)]
+    pub pad_inertia: Option<f64>,
+    /// m, pad thickness at the pivot
+    #[serde(default)]
+    pub pad_thickness: Option<f64>,
+    /// kg/m³; with `pad_thickness`, gives pad inertia and mass when they are not given
+    #[serde(default)]
+    pub pad_density: Option<f64>,
+    /// kg, pad mass for the radial pivot DOF
+    #[serde(default)]
+    pub pad_mass: Option<f64>,
+    /// N/m per pad; null = rigid pivot
+    #[serde(default)]
+    pub pivot_stiffness: Option<f64>,
+    pub lubricant: LubricantConfig,
+    #[serde(default)]
+    pub turbulence: TurbulenceConfig,
+    /// transition Reynolds number for `"turbulence": "auto"`; default 41.2 √(R/Cp)
+    #[serde(default)]
+    pub transition_reynolds: Option<f64>,
+    #[serde(default)]
+    pub cavitation: CavitationConfig,
+    #[serde(default)]
+    pub grid: Option<GridConfig>,
+    #[serde(default)]
+    pub operating: Option<OperatingConfig>,
+}
+
+/// Either a uniform set of pads or an explicit list.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum PadsConfig {
+    Uniform(UniformPads),
+    List(Vec<PadConfig>),
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UniformPads {
+    pub count: i64,
+    pub arc_deg: f64,
+    #[serde(default = "half")]
+    pub pivot_offset: f64,
+    #[serde(default)]
+    pub preload: f64,
+    /// first pivot angle from +X in the direction of rotation, degrees
+    pub first_pivot_deg: f64,
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PadConfig {
+    pub pivot_deg: f64,
+    pub arc_deg: f64,
+    #[serde(default = "half")]
+    pub pivot_offset: f64,
+    #[serde(default)]
+    pub preload: f64,
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+fn half() -> f64 {
+    0.5
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LubricantConfig {
+    /// Pa s
+    pub viscosity: f64,
+    /// kg/m³
+    pub density: f64,
+}
+
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum TurbulenceConfig {
+    Laminar,
+    #[default]
+    Auto,
+}
+
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum CavitationConfig {
+    #[default]
+    Reynolds,
+    Gumbel,
+    /// full film, negative pressures kept (validation against full-Sommerfeld only)
+    None,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridConfig {
+    pub circumferential: i64,
+    pub axial: i64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingConfig {
+    pub speed_rpm: f64,
+    #[serde(default)]
+    pub load: LoadConfig,
+}
+
+/// A load along +X, or its two components [Wx, Wy].
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(untagged)]
+pub enum LoadConfig {
+    AlongX(f64),
+    Components([f64; 2]),
+}
+
+impl Default for LoadConfig {
+    fn default() -> Self {
+        LoadConfig::AlongX(0.0)
+    }
+}
+
+impl LoadConfig {
+    pub fn components(&self) -> [f64; 2] {
+        match *self {
+            LoadConfig::AlongX(w) => [w, 0.0],
+            LoadConfig::Components(w) => w,
+        }
+    }
+}
+
+/// A validated operating point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OperatingPoint {
+    /// Spin speed Ω [rad/s].
+    pub omega: f64,
+    /// Static load on the journal [Wx, Wy] [N] (the film carries −W).
+    pub load: [f64; 2],
+}
+
+impl OperatingPoint {
+    /// Validate a speed [rpm] and load [N] for the static problem (speed must be > 0).
+    pub fn new(speed_rpm: f64, load: [f64; 2]) -> Result<Self, InputError> {
+        positive("operating.speed_rpm", speed_rpm)?;
+        finite("operating.load[0]", load[0])?;
+        finite("operating.load[1]", load[1])?;
+        Ok(OperatingPoint {
+            omega: rpm_to_rad_s(speed_rpm),
+            load,
+        })
+    }
+
+    /// Magnitude of the load [N].
+    pub fn load_magnitude(&self) -> f64 {
+        self.load[0].hypot(self.load[1])
+    }
+}
+
+impl BearingConfig {
+    /// Parse a configuration from JSON text; syntax and unknown keys are reported by serde with
+    /// their line and column.
+    pub fn from_json(text: &str) -> Result<Self, InputError> {
+        serde_json::from_str(text).map_err(|e| {
+            let msg = e.to_string();
+            let hint = if msg.contains("did not match any variant of untagged enum PadsConfig") {
+                "an object {count, arc_deg, pivot_offset, preload, first_pivot_deg, fixed} or a list of \
+                 {pivot_deg, arc_deg, pivot_offset, preload, fixed} with no other keys"
+                    .to_string()
+            } else if msg.contains("untagged enum LoadConfig") {
+                "a number (N along +X) or [Wx, Wy]".to_string()
+            } else {
+                "a valid bearing definition (see README)".to_string()
+            };
+            let field = if msg.contains("PadsConfig") {
+                "pads"
+            } else if msg.contains("LoadConfig") {
+                "operating.load"
+            } else {
+                "(file)"
+            };
+            InputError::new(field, msg, hint)
+        })
+    }
+
+    /// Validate every field and build the bearing model.
+    pub fn validate(&self) -> Result<Bearing, InputError> {
+        let d = positive("journal_diameter", self.journal_diameter)?;
+        let radius = d / 2.0;
+        let length = positive("length", self.length)?;
+        let cp = positive("pad_clearance", self.pad_clearance)?;
+        if cp > 0.02 * radius {
+            return Err(InputError::new(
+                "pad_clearance",
+                cp,
+                format!(
+                    "(0, {:.3e}] m (2 % of the journal radius: the film must be thin)",
+                    0.02 * radius
+                ),
+            ));
+        }
+        let pads = self.pad_list()?;
+        check_overlap(&pads)?;
+
+        let thickness = match self.pad_thickness {
+            Some(t) => non_negative("pad_thickness", t)?,
+            None => 0.0,
+        };
+        let density_pad = self
+            .pad_density
+            .map(|r| positive("pad_density", r))
+            .transpose()?;
+        if density_pad.is_some() && self.pad_thickness.is_none() {
+            return Err(InputError::new(
+                "pad_thickness",
+                "missing",
+                "a thickness > 0 m when pad_density is given",
+            ));
+        }
+        let (derived_inertia, derived_mass) = match density_pad {
+            Some(rho) if thickness > 0.0 => {
+                sector_inertia(&pads, radius, cp, thickness, length, rho)
+            }
+            Some(_) => {
+                return Err(InputError::new(
+                    "pad_thickness",
+                    thickness,
+                    "> 0 m when pad_density is given",
+                ));
+            }
+            None => (0.0, 0.0),
+        };
+        let pad_inertia = match self.pad_inertia {
+            Some(i) => non_negative("pad_inertia", i)?,
+            None => derived_inertia,
+        };
+        let pad_mass = match self.pad_mass {
+            Some(m) => non_negative("pad_mass", m)?,
+            None => derived_mass,
+        };
+        let pivot_stiffness = self
+            .pivot_stiffness
+            .map(|k| positive("pivot_stiffness", k))
+            .transpose()?;
+
+        let viscosity = positive("lubricant.viscosity", self.lubricant.viscosity)?;
+        let density = positive("lubricant.density", self.lubricant.density)?;
+        let transition_reynolds = match self.turbulence {
+            TurbulenceConfig::Laminar => {
+                if self.transition_reynolds.is_some() {
+                    return Err(InputError::new(
+                        "transition_reynolds",
+                        "given",
+                        "only with \"turbulence\": \"auto\"",
+                    ));
+                }
+                None
+            }
+            TurbulenceConfig::Auto => Some(match self.transition_reynolds {
+                Some(re) => positive("transition_reynolds", re)?,
+                None => 41.2 * (radius / cp).sqrt(),
+            }),
+        };
+        let cavitation = match self.cavitation {
+            CavitationConfig::Reynolds => Cavitation::Reynolds,
+            CavitationConfig::Gumbel => Cavitation::Gumbel,
+            CavitationConfig::None => Cavitation::None,
+        };
+        let grid = match self.grid {
+            None => Grid::default(),
+            Some(g) => {
+                if !(4..=2000).contains(&g.circumferential) {
+                    return Err(InputError::new(
+                        "grid.circumferential",
+                        g.circumferential,
+                        "an integer in [4, 2000]",
+                    ));
+                }
+                if !(2..=400).contains(&g.axial) || g.axial % 2 != 0 {
+                    return Err(InputError::new(
+                        "grid.axial",
+                        g.axial,
+                        "an even integer in [2, 400] (the mid-plane is a grid node)",
+                    ));
+                }
+                Grid {
+                    circumferential: g.circumferential as usize,
+                    axial: g.axial as usize,
+                }
+            }
+        };
+        Ok(Bearing {
+            name: self.name.clone().unwrap_or_else(|| "bearing".into()),
+            radius,
+            length,
+            clearance: cp,
+            pads,
+            pad_thickness: thickness,
+            pad_inertia,
+            pad_mass,
+            pivot_stiffness,
+            viscosity,
+            density,
+            transition_reynolds,
+            cavitation,
+            grid,
+        })
+    }
+
+    /// The operating point of the file, if it has one.
+    pub fn operating_point(&self) -> Result<Option<OperatingPoint>, InputError> {
+        self.operating
+            .as_ref()
+            .map(|op| OperatingPoint::new(op.speed_rpm, op.load.components()))
+            .transpose()
+    }
+
+    fn pad_list(&self) -> Result<Vec<PadGeometry>, InputError> {
+        match &self.pads {
+            PadsConfig::Uniform(u) => {
+                if !(1..=16).contains(&u.count) {
+                    return Err(InputError::new(
+                        "pads.count",
+                        u.count,
+                        "an integer in [1, 16]",
+                    ));
+                }
+                finite("pads.first_pivot_deg", u.first_pivot_deg)?;
+                let pitch = 360.0 / u.count as f64;
+                (0..u.count as usize)
+                    .map(|i| {
+                        pad_geometry(
+                            "pads",
+                            u.first_pivot_deg + pitch * i as f64,
+                            u.arc_deg,
+                            u.pivot_offset,
+                            u.preload,
+                            u.fixed,
+                        )
+                    })
+                    .collect()
+            }
+            PadsConfig::List(list) => {
+                if list.is_empty() || list.len() > 16 {
+                    return Err(InputError::new(
+                        "pads",
+                        format!("{} pads", list.len()),
+                        "1 to 16 pads",
+                    ));
+                }
+                list.iter()
+                    .enumerate()
+                    .map(|(i, p)| {
+                        let f = format!("pads[{i}]");
+                        finite(&format!("{f}.pivot_deg"), p.pivot_deg)?;
+                        pad_geometry(
+                            &f,
+                            p.pivot_deg,
+                            p.arc_deg,
+                            p.pivot_offset,
+                            p.preload,
+                            p.fixed,
+                        )
+                    })
+                    .collect()
+            }
+        }
+    }
+}
+
+fn pad_geometry(
+    field: &str,
+    pivot_deg: f64,
+    arc_deg: f64,
+    offset: f64,
+    preload: f64,
+    fixed: bool,
+) -> Result<PadGeometry, InputError> {
+    let max_arc = if fixed { 360.0 } else { 170.0 };
+    if !(arc_deg.is_finite() && arc_deg > 0.0 && arc_deg <= max_arc) {
+        return Err(InputError::new(
+            format!("{field}.arc_deg"),
+            arc_deg,
+            if fixed {
+                "(0, 360] degrees"
+            } else {
+                "(0, 170] degrees for a tilting pad"
+            },
+        ));
+    }
+    if !(offset.is_finite() && offset > 0.0 && offset < 1.0) {
+        return Err(InputError::new(
+            format!("{field}.pivot_offset"),
+            offset,
+            "(0, 1), measured from the leading edge",
+        ));
+    }
+    if !(preload.is_finite() && (0.0..1.0).contains(&preload)) {
+        return Err(InputError::new(
+            format!("{field}.preload"),
+            preload,
+            "[0, 1)",
+        ));
+    }
+    Ok(PadGeometry {
+        pivot_angle: pivot_deg.to_radians(),
+        arc: arc_deg.to_radians(),
+        offset,
+        preload,
+        fixed,
+    })
+}
+
+fn check_overlap(pads: &[PadGeometry]) -> Result<(), InputError> {
+    let total: f64 = pads.iter().map(|p| p.arc).sum();
+    if total > 2.0 * PI * (1.0 + 1e-12) {
+        return Err(InputError::new(
+            "pads",
+            format!("arcs adding up to {:.3} degrees", total.to_degrees()),
+            "pads that do not overlap (arcs add up to at most 360 degrees)",
+        ));
+    }
+    let mut spans: Vec<(f64, f64, usize)> = pads
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let lead = p.leading_edge().rem_euclid(2.0 * PI);
+            (lead, lead + p.arc, i)
+        })
+        .collect();
+    spans.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for k in 0..spans.len() {
+        let (_, end, i) = spans[k];
+        let (next_start, _, j) = spans[(k + 1) % spans.len()];
+        let next_start = if k + 1 == spans.len() {
+            next_start + 2.0 * PI
+        } else {
+            next_start
+        };
+        if spans.len() > 1 && end > next_start + 1e-9 {
+            return Err(InputError::new(
+                format!("pads[{j}]"),
+                format!(
+                    "overlaps pads[{i}] by {:.3} degrees",
+                    (end - next_start).to_degrees()
+                ),
+                "pads that do not overlap",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Inertia about the pivot and mass of the pads, modelled as annular sectors of inner radius
+/// R + Cp and outer radius R + Cp + t, with the pivot on the outer surface. All pads share the
+/// value of the first (the config carries one value for all pads).
+fn sector_inertia(
+    pads: &[PadGeometry],
+    radius: f64,
+    cp: f64,
+    t: f64,
+    length: f64,
+    rho: f64,
+) -> (f64, f64) {
+    let p = &pads[0];
+    let (ri, ro) = (radius + cp, radius + cp + t);
+    let beta = p.arc;
+    let sin_span = p.phi_trailing().sin() - p.phi_leading().sin();
+    let inertia = rho
+        * length
+        * (beta * (ro.powi(4) - ri.powi(4)) / 4.0 + ro * ro * beta * (ro * ro - ri * ri) / 2.0
+            - 2.0 * ro * (ro.powi(3) - ri.powi(3)) / 3.0 * sin_span);
+    let mass = rho * length * beta * (ro * ro - ri * ri) / 2.0;
+    (inertia, mass)
+}
+
+/// Read and validate a bearing file.
+pub fn load_file(path: &std::path::Path) -> Result<(BearingConfig, Bearing), InputError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError::new("CONFIG", path.display(), format!("a readable file ({e})")))?;
+    let cfg = BearingConfig::from_json(&text)?;
+    let bearing = cfg.validate()?;
+    Ok((cfg, bearing))
+}

@@ -1,0 +1,551 @@
+//! Static equilibrium of the journal, every pad tilt and every pivot deflection.
+//!
+//! Unknowns x, y, δᵢ (and ξᵢ for flexible pivots); equations ΣF + W = 0, Mᵢ = 0,
+//! Frᵢ = kpiv ξᵢ. Pads are independent of each other for a given journal position, so the
+//! solver is nested: for each trial journal position every pad's own equations are solved
+//! exactly (bracketed Newton on the tilt, and on the pivot deflection around it), and an outer
+//! Newton iteration moves the journal with the ω → 0 KC-reduced stiffness as its Jacobian
+//! (the static stiffness with the pads re-tilted), backtracking until the load residual falls.
+//! The outer Jacobian of a single tilting pad is singular in the tangential direction (a
+//! tangential shift is undone exactly by the tilt); the step then uses the pseudo-inverse.
+//!
+//! # Pads that carry no load
+//! Write the film of a pad as h = Cp − e′ cos φ − d sin φ with e′ = Cp m + e_r − ξ and
+//! d = e_t + Rpiv δ (e_r, e_t: journal displacement along and across the pivot line). When
+//! e′ ≤ 0 (no preload, or the journal has moved away from the pad by more than the preload) the
+//! film diverges everywhere for every d ≤ d* = e′ tan φ_trailing, the pad carries exactly
+//! nothing, and any such tilt satisfies M = 0; any larger d makes the trailing part converge and
+//! the moment pushes the pad back. The tilt is then **not unique**. tiltpad's documented
+//! choice: an unloaded pad sits at d = d*, the boundary of that set, where its trailing edge is
+//! parallel to the journal — the limit of the loaded solution as the pad's load goes to zero, and
+//! the position from which the pad picks up load first. Such a pad has zero film coefficients
+//! and is left out of the condensation ([`crate::reduction`]).
+//! A pad with e′ > 0 always carries load: its moment is positive just above d* = e′ tan φ_leading
+//! (converging leading part) and negative near trailing-edge contact, and its tilt is the root in
+//! between.
+
+use nalgebra::{Matrix2, Vector4};
+
+use crate::config::OperatingPoint;
+use crate::error::SolveError;
+use crate::film::{FilmState, PadCoefficients, PadFilm, PadLoads};
+use crate::model::{BearingModel, Journal, PadMotion};
+use crate::reduction::{BearingCoefficients, PadDynamics, reduce_at};
+
+/// One pad at equilibrium.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PadEquilibrium {
+    pub tilt: f64,
+    pub pivot: f64,
+    pub loads: PadLoads,
+    pub coefficients: PadCoefficients,
+    /// The film is entirely cavitated (the pad carries nothing; its tilt is the documented choice).
+    pub unloaded: bool,
+}
+
+impl PadEquilibrium {
+    /// Magnitude of the load this pad carries [N].
+    pub fn load(&self) -> f64 {
+        self.loads.fx.hypot(self.loads.fy)
+    }
+}
+
+/// The bearing at static equilibrium.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Equilibrium {
+    /// Spin speed Ω [rad/s].
+    pub omega: f64,
+    /// Applied load [N].
+    pub load: [f64; 2],
+    /// Journal centre [m].
+    pub x: f64,
+    pub y: f64,
+    pub pads: Vec<PadEquilibrium>,
+    /// Outer Newton iterations used.
+    pub iterations: usize,
+}
+
+impl Equilibrium {
+    /// e / Cp.
+    pub fn eccentricity_ratio(&self, clearance: f64) -> f64 {
+        self.x.hypot(self.y) / clearance
+    }
+
+    /// Angle from the load direction to the journal displacement, in the direction of rotation [rad].
+    pub fn attitude_angle(&self) -> f64 {
+        if self.x == 0.0 && self.y == 0.0 {
+            return 0.0;
+        }
+        let load_dir = if self.load[0] == 0.0 && self.load[1] == 0.0 {
+            0.0
+        } else {
+            self.load[1].atan2(self.load[0])
+        };
+        let a = self.y.atan2(self.x) - load_dir;
+        (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
+    }
+
+    /// Journal and pad motion at this equilibrium (for starting a transient).
+    pub fn motion(&self) -> (Journal, Vec<PadMotion>) {
+        let j = Journal {
+            x: self.x,
+            y: self.y,
+            vx: 0.0,
+            vy: 0.0,
+        };
+        let pads = self
+            .pads
+            .iter()
+            .map(|p| PadMotion {
+                tilt: p.tilt,
+                pivot: p.pivot,
+                ..Default::default()
+            })
+            .collect();
+        (j, pads)
+    }
+
+    /// Pad data for the frequency-dependent reduction.
+    pub fn dynamics(&self, model: &BearingModel) -> Vec<PadDynamics> {
+        let b = &model.bearing;
+        self.pads
+            .iter()
+            .zip(&b.pads)
+            .map(|(p, g)| PadDynamics {
+                coefficients: p.coefficients,
+                tilting: !g.fixed,
+                pivot_stiffness: if g.fixed { None } else { b.pivot_stiffness },
+                inertia: b.pad_inertia,
+                mass: b.pad_mass,
+                loaded: !p.unloaded,
+            })
+            .collect()
+    }
+
+    /// Bearing coefficients at the given frequency ratios Λ = ω/Ω.
+    pub fn coefficients(&self, model: &BearingModel, ratios: &[f64]) -> Vec<BearingCoefficients> {
+        let dynamics = self.dynamics(model);
+        ratios
+            .iter()
+            .map(|&r| BearingCoefficients::at_ratio(&dynamics, r, self.omega))
+            .collect()
+    }
+}
+
+/// Settings of the equilibrium iteration.
+#[derive(Debug, Clone, Copy)]
+pub struct Settings {
+    /// Load residual tolerance relative to max(|W|, μΩR³L/Cp²).
+    pub tolerance: f64,
+    pub max_iterations: usize,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            tolerance: 1e-10,
+            max_iterations: 100,
+        }
+    }
+}
+
+/// Static equilibrium from a cold start (journal centred, pads aligned).
+pub fn equilibrium(
+    model: &mut BearingModel,
+    op: &OperatingPoint,
+) -> Result<Equilibrium, SolveError> {
+    equilibrium_from(model, op, None, Settings::default())
+}
+
+/// Static equilibrium starting from a previous solution (continuation in load or speed).
+pub fn equilibrium_from(
+    model: &mut BearingModel,
+    op: &OperatingPoint,
+    start: Option<&Equilibrium>,
+    settings: Settings,
+) -> Result<Equilibrium, SolveError> {
+    let omega = op.omega;
+    let b = &model.bearing;
+    let cp = b.clearance;
+    let force_unit = b.viscosity * omega * b.radius.powi(3) * b.length / (cp * cp);
+    let tol = settings.tolerance * op.load_magnitude().max(force_unit);
+    let kpiv = b.pivot_stiffness;
+
+    let (mut x, mut y, mut pads) = match start {
+        Some(e) => (e.x, e.y, e.motion().1),
+        None => (0.0, 0.0, vec![PadMotion::default(); b.pads.len()]),
+    };
+    let mut loads = vec![PadLoads::default(); pads.len()];
+    let mut unloaded = vec![false; pads.len()];
+    let (mut fx, mut fy) = solve_pads(
+        &mut model.films,
+        x,
+        y,
+        omega,
+        kpiv,
+        &mut pads,
+        &mut loads,
+        &mut unloaded,
+    )?;
+    let mut iterations = 0;
+    loop {
+        let (rx, ry) = (fx + op.load[0], fy + op.load[1]);
+        let rnorm = rx.hypot(ry);
+        if rnorm <= tol {
+            break;
+        }
+        if iterations >= settings.max_iterations {
+            return Err(SolveError::NoConvergence {
+                what: "static equilibrium".into(),
+                iterations,
+                residual: rnorm,
+            });
+        }
+        iterations += 1;
+        let ks = static_stiffness(model, &unloaded);
+        let (dx, dy) = newton_step(&ks, rx, ry, cp);
+        // Backtrack until the trial is feasible and the residual falls.
+        let mut t = 1.0;
+        loop {
+            let (tx, ty) = (x + t * dx, y + t * dy);
+            let mut trial = pads.clone();
+            let mut tl = loads.clone();
+            let mut tu = unloaded.clone();
+            match solve_pads(
+                &mut model.films,
+                tx,
+                ty,
+                omega,
+                kpiv,
+                &mut trial,
+                &mut tl,
+                &mut tu,
+            ) {
+                Ok((nfx, nfy)) => {
+                    let r_new = (nfx + op.load[0]).hypot(nfy + op.load[1]);
+                    if r_new < (1.0 - 1e-4 * t) * rnorm || r_new <= tol {
+                        x = tx;
+                        y = ty;
+                        pads = trial;
+                        loads = tl;
+                        unloaded = tu;
+                        fx = nfx;
+                        fy = nfy;
+                        break;
+                    }
+                }
+                Err(SolveError::FilmCollapse { .. }) => {}
+                Err(e) => return Err(e),
+            }
+            t *= 0.5;
+            if t < 1e-12 {
+                return Err(SolveError::NoConvergence {
+                    what: "static equilibrium (line search)".into(),
+                    iterations,
+                    residual: rnorm,
+                });
+            }
+        }
+    }
+    // Coefficients at the converged state: each film's last solve is at this state.
+    let mut out = Vec::with_capacity(pads.len());
+    for (k, film) in model.films.iter_mut().enumerate() {
+        let coefficients = film.coefficients();
+        out.push(PadEquilibrium {
+            tilt: pads[k].tilt,
+            pivot: pads[k].pivot,
+            loads: loads[k],
+            coefficients,
+            unloaded: unloaded[k],
+        });
+    }
+    Ok(Equilibrium {
+        omega,
+        load: op.load,
+        x,
+        y,
+        pads: out,
+        iterations,
+    })
+}
+
+/// Newton step Δ = Ks⁻¹ R, pseudo-inverse where Ks is singular, a small step along the residual
+/// when nothing carries load yet.
+fn newton_step(ks: &Matrix2<f64>, rx: f64, ry: f64, cp: f64) -> (f64, f64) {
+    let svd = ks.svd(true, true);
+    let smax = svd.singular_values.max();
+    if !(smax > 0.0) {
+        let r = rx.hypot(ry);
+        return (0.1 * cp * rx / r, 0.1 * cp * ry / r);
+    }
+    let step = svd
+        .solve(&nalgebra::Vector2::new(rx, ry), 1e-9 * smax)
+        .expect("SVD with both factors computed");
+    (step[0], step[1])
+}
+
+/// The ω → 0 KC-reduced stiffness at the films' last solved states.
+fn static_stiffness(model: &mut BearingModel, unloaded: &[bool]) -> Matrix2<f64> {
+    let b = &model.bearing;
+    let mut dynamics = Vec::with_capacity(model.films.len());
+    let mut cols = [Vector4::zeros(); 4];
+    for (k, film) in model.films.iter_mut().enumerate() {
+        let g = b.pads[k];
+        if unloaded[k] {
+            continue;
+        }
+        film.stiffness_columns(&[0, 1, 2, 3], &mut cols);
+        let stiffness = nalgebra::Matrix4::from_columns(&cols);
+        dynamics.push(PadDynamics {
+            coefficients: PadCoefficients {
+                stiffness,
+                damping: nalgebra::Matrix4::zeros(),
+            },
+            tilting: !g.fixed,
+            pivot_stiffness: if g.fixed { None } else { b.pivot_stiffness },
+            inertia: 0.0,
+            mass: 0.0,
+            loaded: true,
+        });
+    }
+    reduce_at(&dynamics, 0.0).map(|c| c.re)
+}
+
+/// Solve every pad's own equilibrium at journal position (x, y); returns the film force sum.
+/// On success each film's last solve is at the returned pad state.
+#[allow(clippy::too_many_arguments)]
+fn solve_pads(
+    films: &mut [PadFilm],
+    x: f64,
+    y: f64,
+    omega: f64,
+    kpiv: Option<f64>,
+    pads: &mut [PadMotion],
+    loads: &mut [PadLoads],
+    unloaded: &mut [bool],
+) -> Result<(f64, f64), SolveError> {
+    let (mut fx, mut fy) = (0.0, 0.0);
+    for (k, film) in films.iter_mut().enumerate() {
+        let (motion, l, u) = solve_pad(film, x, y, omega, kpiv, pads[k])?;
+        pads[k] = motion;
+        loads[k] = l;
+        unloaded[k] = u;
+        fx += l.fx;
+        fy += l.fy;
+    }
+    Ok((fx, fy))
+}
+
+/// One pad's equilibrium (tilt, and pivot deflection if flexible) for a fixed journal position.
+pub fn solve_pad(
+    film: &mut PadFilm,
+    x: f64,
+    y: f64,
+    omega: f64,
+    kpiv: Option<f64>,
+    guess: PadMotion,
+) -> Result<(PadMotion, PadLoads, bool), SolveError> {
+    let pad = *film.pad();
+    if pad.fixed {
+        let l = film.solve(
+            &FilmState {
+                x,
+                y,
+                ..Default::default()
+            },
+            omega,
+        )?;
+        return Ok((PadMotion::default(), l, !l.loaded));
+    }
+    match kpiv {
+        None => {
+            let (tilt, l, u) = solve_tilt(film, x, y, 0.0, omega, guess.tilt)?;
+            Ok((
+                PadMotion {
+                    tilt,
+                    ..Default::default()
+                },
+                l,
+                u,
+            ))
+        }
+        Some(kp) => solve_flexible(film, x, y, omega, kp, guess),
+    }
+}
+
+/// Journal displacement along (e_r) and across (e_t) the pad's pivot line.
+fn pivot_frame(film: &PadFilm, x: f64, y: f64) -> (f64, f64) {
+    let (s, c) = film.pad().pivot_angle.sin_cos();
+    (x * c + y * s, -x * s + y * c)
+}
+
+/// Moment equilibrium of a pad on a rigid pivot at pivot deflection `xi`.
+fn solve_tilt(
+    film: &mut PadFilm,
+    x: f64,
+    y: f64,
+    xi: f64,
+    omega: f64,
+    guess: f64,
+) -> Result<(f64, PadLoads, bool), SolveError> {
+    let pad = *film.pad();
+    let cp = film.clearance();
+    let rpiv = film.pivot_radius();
+    let (e_r, e_t) = pivot_frame(film, x, y);
+    let e = cp * pad.preload + e_r - xi;
+    let (pl, pt) = (pad.phi_leading(), pad.phi_trailing());
+    let floor = 1e-4 * cp;
+    if e >= cp - floor {
+        return Err(SolveError::FilmCollapse {
+            detail: format!(
+                "pad at {:.1} deg: the journal reaches the pad at its pivot",
+                pad.pivot_angle.to_degrees()
+            ),
+        });
+    }
+    let state = |d: f64| FilmState {
+        x,
+        y,
+        tilt: (d - e_t) / rpiv,
+        pivot: xi,
+        ..Default::default()
+    };
+    if e <= 0.0 {
+        let d = e * pt.tan();
+        let l = film.solve(&state(d), omega)?;
+        return Ok(((d - e_t) / rpiv, l, !l.loaded));
+    }
+    // Bracket: above the zero-load boundary, below trailing-edge contact, leading edge open.
+    let inner = ((cp - floor).powi(2) - e * e).sqrt();
+    let mut hi = ((cp - floor - e * pt.cos()) / pt.sin()).min(inner);
+    let mut lo = (e * pl.tan())
+        .max((cp - floor - e * pl.cos()) / pl.sin())
+        .max(-inner);
+    if !(lo < hi) {
+        return Err(SolveError::FilmCollapse {
+            detail: format!(
+                "pad at {:.1} deg: no tilt keeps the film open",
+                pad.pivot_angle.to_degrees()
+            ),
+        });
+    }
+    let mut d = rpiv * guess + e_t;
+    if !(d > lo && d < hi) {
+        d = if 0.0 > lo && 0.0 < hi {
+            0.0
+        } else {
+            0.5 * (lo + hi)
+        };
+    }
+    let mut col = [Vector4::zeros()];
+    for _ in 0..200 {
+        let l = film.solve(&state(d), omega)?;
+        let m = l.moment;
+        if m > 0.0 || (m == 0.0 && !l.loaded) {
+            lo = d;
+        } else if m < 0.0 {
+            hi = d;
+        } else {
+            return Ok(((d - e_t) / rpiv, l, false));
+        }
+        film.stiffness_columns(&[2], &mut col);
+        let dm_dd = -col[0][2] / rpiv;
+        let mut next = if l.loaded && dm_dd < 0.0 {
+            d - m / dm_dd
+        } else {
+            f64::NAN
+        };
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - d).abs() <= 1e-12 * cp || hi - lo <= 1e-13 * cp {
+            let l = film.solve(&state(next), omega)?;
+            return Ok(((next - e_t) / rpiv, l, !l.loaded));
+        }
+        d = next;
+    }
+    Err(SolveError::NoConvergence {
+        what: "pad tilt".into(),
+        iterations: 200,
+        residual: f64::NAN,
+    })
+}
+
+/// Pad on a flexible pivot: Fr(ξ) = kpiv ξ with the tilt re-solved at every ξ.
+fn solve_flexible(
+    film: &mut PadFilm,
+    x: f64,
+    y: f64,
+    omega: f64,
+    kp: f64,
+    guess: PadMotion,
+) -> Result<(PadMotion, PadLoads, bool), SolveError> {
+    let pad = *film.pad();
+    let cp = film.clearance();
+    let (e_r, _) = pivot_frame(film, x, y);
+    // The film at the pivot must stay open: e′ = Cp m + e_r − ξ < Cp.
+    let xi_open = (cp * pad.preload + e_r - cp * (1.0 - 2e-4)).max(0.0);
+    let mut lo = xi_open;
+    let (mut tilt, l_lo, u_lo) = solve_tilt(film, x, y, lo, omega, guess.tilt)?;
+    let g_lo = l_lo.radial - kp * lo;
+    if g_lo <= 0.0 || u_lo {
+        return Ok((
+            PadMotion {
+                tilt,
+                pivot: lo,
+                ..Default::default()
+            },
+            l_lo,
+            u_lo,
+        ));
+    }
+    let mut hi = lo + l_lo.radial / kp;
+    let mut xi = if guess.pivot > lo && guess.pivot < hi {
+        guess.pivot
+    } else {
+        hi
+    };
+    let mut cols = [Vector4::zeros(); 2];
+    for _ in 0..200 {
+        let (t, l, u) = solve_tilt(film, x, y, xi, omega, tilt)?;
+        tilt = t;
+        let g = l.radial - kp * xi;
+        if g > 0.0 {
+            lo = xi;
+        } else if g < 0.0 {
+            hi = xi;
+        }
+        film.stiffness_columns(&[2, 3], &mut cols);
+        // dFr/dξ with the tilt re-solved: −K_ξξ + K_ξδ K_δξ / K_δδ.
+        let (k22, k23, k32, k33) = (cols[0][2], cols[1][2], cols[0][3], cols[1][3]);
+        let dfr = if k22 != 0.0 {
+            -k33 + k32 * k23 / k22
+        } else {
+            -k33
+        };
+        let dg = dfr - kp;
+        let mut next = xi - g / dg;
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - xi).abs() <= 1e-12 * cp || hi - lo <= 1e-13 * cp || g == 0.0 {
+            let (t, l, u) = solve_tilt(film, x, y, next, omega, tilt)?;
+            return Ok((
+                PadMotion {
+                    tilt: t,
+                    pivot: next,
+                    ..Default::default()
+                },
+                l,
+                u,
+            ));
+        }
+        let _ = u;
+        xi = next;
+    }
+    Err(SolveError::NoConvergence {
+        what: "pivot deflection".into(),
+        iterations: 200,
+        residual: f64::NAN,
+    })
+}

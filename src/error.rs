@@ -1,0 +1,109 @@
+//! Errors: every rejected input names the field, the value and the allowed range.
+
+use std::fmt;
+
+/// An input that is outside the range the model accepts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError {
+    /// Dotted path of the offending field, e.g. `pads[2].preload`.
+    pub field: String,
+    /// The value as given (or a short description of it).
+    pub value: String,
+    /// The allowed range or form, in words.
+    pub allowed: String,
+}
+
+impl InputError {
+    pub fn new(
+        field: impl Into<String>,
+        value: impl fmt::Display,
+        allowed: impl Into<String>,
+    ) -> Self {
+        Self {
+            field: field.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid `{}` = {}: allowed {}",
+            self.field, self.value, self.allowed
+        )
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// A computation that could not produce a physically valid answer.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SolveError {
+    /// The film cannot carry the load: the journal would touch a pad.
+    FilmCollapse { detail: String },
+    /// An iteration did not converge within its budget.
+    NoConvergence {
+        what: String,
+        iterations: usize,
+        residual: f64,
+    },
+    /// The operating point itself is outside what the model can do (e.g. zero speed for statics).
+    Invalid(InputError),
+}
+
+impl fmt::Display for SolveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolveError::FilmCollapse { detail } => write!(f, "film collapse: {detail}"),
+            SolveError::NoConvergence {
+                what,
+                iterations,
+                residual,
+            } => {
+                write!(
+                    f,
+                    "{what} did not converge in {iterations} iterations (residual {residual:.3e})"
+                )
+            }
+            SolveError::Invalid(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for SolveError {}
+
+impl From<InputError> for SolveError {
+    fn from(e: InputError) -> Self {
+        SolveError::Invalid(e)
+    }
+}
+
+/// Check that `value` is finite and strictly positive.
+pub fn positive(field: &str, value: f64) -> Result<f64, InputError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(InputError::new(field, value, "a finite number > 0"))
+    }
+}
+
+/// Check that `value` is finite and not negative.
+pub fn non_negative(field: &str, value: f64) -> Result<f64, InputError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(InputError::new(field, value, "a finite number >= 0"))
+    }
+}
+
+/// Check that `value` is finite.
+pub fn finite(field: &str, value: f64) -> Result<f64, InputError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(InputError::new(field, value, "a finite number"))
+    }
+}

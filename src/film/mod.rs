@@ -1,0 +1,692 @@
+//! The finite-length Reynolds equation on one pad ([`PadFilm`]).
+//!
+//! In the variables θ (arc angle), z̄ = z/R, h̄ = h/Cp and p̄ = p Cp²/(μ R²) the isoviscous
+//! Reynolds equation reads
+//!
+//! `∂θ(g_s h̄³ ∂θ p̄) + ∂z̄(g_z h̄³ ∂z̄ p̄) = 6 Ω ∂θ h̄ + 12 ∂t h̄`
+//!
+//! (flow factors g = 1 when laminar, see [`crate::flow`]). p̄ has units of 1/s, so the scaling
+//! stays valid at zero speed (pure squeeze). Boundary conditions: p = 0 on the leading and
+//! trailing edges and both axial ends. Central differences on a uniform grid, conductances
+//! evaluated at cell faces from the exact film thickness.
+//!
+//! Speed comes from the structure of the problem: h does not vary axially, so the discrete
+//! operator on the half-pad (mirror symmetry at the mid-plane) is diagonalised exactly by the
+//! odd discrete sine modes in z. A pad whose pressure stays non-negative is solved by `nz/2`
+//! symmetric tridiagonal solves. When any node would go negative, the Swift–Stieber condition is
+//! imposed as a complementarity problem ([`lcp`]); Gümbel clips the full-film solution.
+//! Perturbation (dynamic-coefficient) solves reuse whichever factorisation the static solve used.
+//! Nothing in [`PadFilm::solve`] or [`PadFilm::coefficients`] allocates.
+
+mod lcp;
+
+use nalgebra::{Matrix4, Vector4};
+
+use crate::error::SolveError;
+use crate::flow::FlowModel;
+use crate::geometry::{Bearing, Cavitation, PadGeometry};
+use lcp::{BandedCholesky, Stencil};
+
+/// Kinematics of the film boundaries of one pad (dimensional, bearing frame).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FilmState {
+    /// Journal centre [m].
+    pub x: f64,
+    pub y: f64,
+    /// Journal centre velocity [m/s].
+    pub vx: f64,
+    pub vy: f64,
+    /// Pad tilt δ [rad] and its rate [rad/s].
+    pub tilt: f64,
+    pub tilt_rate: f64,
+    /// Radial pivot displacement ξ (outward) [m] and its rate [m/s].
+    pub pivot: f64,
+    pub pivot_rate: f64,
+}
+
+/// Loads and film extremes of one pad.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PadLoads {
+    /// Film force on the journal [N], bearing frame.
+    pub fx: f64,
+    pub fy: f64,
+    /// Film moment on the pad about its pivot [N m] (positive increases the tilt).
+    pub moment: f64,
+    /// Film force on the pad along the pivot line, outward [N].
+    pub radial: f64,
+    /// Minimum film thickness over the pad [m].
+    pub min_film: f64,
+    /// Maximum film pressure [Pa].
+    pub max_pressure: f64,
+    /// False when the whole film is cavitated (the pad carries nothing).
+    pub loaded: bool,
+}
+
+/// Film stiffness and damping matrices of one pad in q = (x, y, δ, ξ):
+/// `K_ab = −∂F_a/∂q_b`, `B_ab = −∂F_a/∂q̇_b`, F = (Fx, Fy, M, Fr). Units N/m, N, N m/rad, ...
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PadCoefficients {
+    pub stiffness: Matrix4<f64>,
+    pub damping: Matrix4<f64>,
+}
+
+/// How the last solve obtained its pressure field.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Path {
+    /// Axial modes, full film valid (no node negative, or no cavitation model).
+    Modal,
+    /// Axial modes, negative pressures clipped (Gümbel).
+    Clipped,
+    /// Swift–Stieber complementarity on the banded factorisation.
+    ActiveSet,
+}
+
+/// Trigonometric basis of the film thickness at a set of grid points.
+struct Basis {
+    cos_t: Vec<f64>,
+    sin_t: Vec<f64>,
+    cos_p: Vec<f64>,
+    sin_p: Vec<f64>,
+}
+
+impl Basis {
+    fn new(pad: &PadGeometry, thetas: impl Iterator<Item = f64>) -> Self {
+        let mut b = Basis {
+            cos_t: vec![],
+            sin_t: vec![],
+            cos_p: vec![],
+            sin_p: vec![],
+        };
+        for t in thetas {
+            b.cos_t.push(t.cos());
+            b.sin_t.push(t.sin());
+            b.cos_p.push((t - pad.pivot_angle).cos());
+            b.sin_p.push((t - pad.pivot_angle).sin());
+        }
+        b
+    }
+
+    /// ∂h̄/∂q for q = x, y, δ, ξ at point k (per metre / per radian).
+    #[inline]
+    fn dh(&self, k: usize, dof: usize, cp: f64, rpiv: f64) -> f64 {
+        match dof {
+            0 => -self.cos_t[k] / cp,
+            1 => -self.sin_t[k] / cp,
+            2 => -rpiv / cp * self.sin_p[k],
+            _ => self.cos_p[k] / cp,
+        }
+    }
+}
+
+/// The Reynolds solver of one pad, with all its work storage.
+pub struct PadFilm {
+    pad: PadGeometry,
+    cavitation: Cavitation,
+    flow: FlowModel,
+    /// Interior nodes along the arc.
+    n: usize,
+    /// Axial unknowns on the half pad (= axial intervals / 2).
+    m: usize,
+    dtheta: f64,
+    inv_dt2: f64,
+    inv_dz2: f64,
+    /// Axial trapezoid weight of a half-pad row (mid-plane row has half of it).
+    dz: f64,
+    cp: f64,
+    rpiv: f64,
+    /// μ R⁴ / Cp²: force per unit of ∫∫ p̄ dθ dz̄.
+    force_scale: f64,
+    /// μ R² / Cp²: pressure per unit p̄.
+    pressure_scale: f64,
+    node: Basis,
+    face: Basis,
+    /// Eigenvalue of −∂²/∂z̄² for each odd sine mode, its weight in a z-uniform load, and its
+    /// axial integral; `sines[k·m + j − 1]` = sin(k' π j / nz), k' = 2k + 1.
+    eig: Vec<f64>,
+    beta: Vec<f64>,
+    zeta: Vec<f64>,
+    sines: Vec<f64>,
+    // state of the last solve
+    omega: f64,
+    h_node: Vec<f64>,
+    h_face: Vec<f64>,
+    a_face: Vec<f64>,
+    c_node: Vec<f64>,
+    rhs: Vec<f64>,
+    /// Modal amplitudes `[k·n + i]` and reciprocal LDLᵀ pivots of each mode's tridiagonal.
+    modes: Vec<f64>,
+    inv_d: Vec<f64>,
+    /// Half-pad pressure field `[i·m + j − 1]` (p̄).
+    field: Vec<f64>,
+    cavitated: Vec<bool>,
+    chol: BandedCholesky,
+    path: Path,
+    solved: bool,
+    // perturbation work storage
+    work_col: Vec<f64>,
+    work_modes: Vec<f64>,
+    work_field: Vec<f64>,
+    a_pert: Vec<f64>,
+    c_pert: Vec<f64>,
+    da_face: Vec<f64>,
+    dc_node: Vec<f64>,
+    /// Active-set steps of the last Swift–Stieber solve (0 on the modal path).
+    pub last_lcp_steps: usize,
+}
+
+impl PadFilm {
+    /// Build the solver of pad `index` of `bearing`.
+    pub fn new(bearing: &Bearing, index: usize) -> Self {
+        let pad = bearing.pads[index];
+        let nt = bearing.grid.circumferential;
+        let nz = bearing.grid.axial;
+        let n = nt - 1;
+        let m = nz / 2;
+        let dtheta = pad.arc / nt as f64;
+        let dz = bearing.length / bearing.radius / nz as f64;
+        let lead = pad.leading_edge();
+        let node = Basis::new(&pad, (1..nt).map(|i| lead + i as f64 * dtheta));
+        let face = Basis::new(&pad, (0..nt).map(|f| lead + (f as f64 + 0.5) * dtheta));
+        let mut eig = vec![0.0; m];
+        let mut beta = vec![0.0; m];
+        let mut zeta = vec![0.0; m];
+        let mut sines = vec![0.0; m * m];
+        for k in 0..m {
+            let kk = (2 * k + 1) as f64;
+            let half = kk * std::f64::consts::PI / (2.0 * nz as f64);
+            eig[k] = 4.0 * half.sin().powi(2) / (dz * dz);
+            let cot = half.cos() / half.sin();
+            beta[k] = 2.0 / nz as f64 * cot;
+            zeta[k] = dz * cot;
+            for j in 1..=m {
+                sines[k * m + j - 1] = (kk * std::f64::consts::PI * j as f64 / nz as f64).sin();
+            }
+        }
+        let mu = bearing.viscosity;
+        let r = bearing.radius;
+        let cp = bearing.clearance;
+        PadFilm {
+            pad,
+            cavitation: bearing.cavitation,
+            flow: bearing.flow_model(),
+            n,
+            m,
+            dtheta,
+            inv_dt2: 1.0 / (dtheta * dtheta),
+            inv_dz2: 1.0 / (dz * dz),
+            dz,
+            cp,
+            rpiv: bearing.pivot_radius(),
+            force_scale: mu * r.powi(4) / (cp * cp),
+            pressure_scale: mu * r * r / (cp * cp),
+            node,
+            face,
+            eig,
+            beta,
+            zeta,
+            sines,
+            omega: 0.0,
+            h_node: vec![0.0; n],
+            h_face: vec![0.0; n + 1],
+            a_face: vec![0.0; n + 1],
+            c_node: vec![0.0; n],
+            rhs: vec![0.0; n],
+            modes: vec![0.0; m * n],
+            inv_d: vec![0.0; m * n],
+            field: vec![0.0; n * m],
+            cavitated: vec![false; n * m],
+            chol: BandedCholesky::new(n, m),
+            path: Path::Modal,
+            solved: false,
+            work_col: vec![0.0; n],
+            work_modes: vec![0.0; m * n],
+            work_field: vec![0.0; n * m],
+            a_pert: vec![0.0; n + 1],
+            c_pert: vec![0.0; n],
+            da_face: vec![0.0; n + 1],
+            dc_node: vec![0.0; n],
+            last_lcp_steps: 0,
+        }
+    }
+
+    /// The pad this film belongs to.
+    pub fn pad(&self) -> &PadGeometry {
+        &self.pad
+    }
+
+    /// Machined pad clearance Cp [m].
+    pub fn clearance(&self) -> f64 {
+        self.cp
+    }
+
+    /// Pivot radius used for the tilt DOF [m].
+    pub fn pivot_radius(&self) -> f64 {
+        self.rpiv
+    }
+
+    /// Film-thickness coefficients h̄(φ) = c0 − a cos φ − b sin φ of a state.
+    fn film_shape(&self, s: &FilmState) -> (f64, f64, f64) {
+        let (sp, cpv) = self.pad.pivot_angle.sin_cos();
+        let e_r = s.x * cpv + s.y * sp;
+        let e_t = -s.x * sp + s.y * cpv;
+        let a = self.pad.preload + (e_r - s.pivot) / self.cp;
+        let b = (e_t + self.rpiv * s.tilt) / self.cp;
+        (1.0, a, b)
+    }
+
+    /// Minimum film thickness [m] over the pad for a state, without solving anything.
+    pub fn min_film(&self, s: &FilmState) -> f64 {
+        let (c0, a, b) = self.film_shape(s);
+        let (pl, pt) = (self.pad.phi_leading(), self.pad.phi_trailing());
+        let h = |phi: f64| c0 - a * phi.cos() - b * phi.sin();
+        let mut hmin = h(pl).min(h(pt));
+        let star = b.atan2(a);
+        for cand in [
+            star - 2.0 * std::f64::consts::PI,
+            star,
+            star + 2.0 * std::f64::consts::PI,
+        ] {
+            if cand > pl && cand < pt {
+                hmin = hmin.min(c0 - a.hypot(b));
+            }
+        }
+        hmin * self.cp
+    }
+
+    /// Solve the film for a state at spin speed `omega` [rad/s].
+    pub fn solve(&mut self, s: &FilmState, omega: f64) -> Result<PadLoads, SolveError> {
+        let min_film = self.min_film(s);
+        if !(min_film > 0.0) {
+            self.solved = false;
+            return Err(SolveError::FilmCollapse {
+                detail: format!(
+                    "pad at {:.1} deg: minimum film thickness {:.3e} m is not positive",
+                    self.pad.pivot_angle.to_degrees(),
+                    min_film
+                ),
+            });
+        }
+        let (n, m) = (self.n, self.m);
+        let rpiv_cp = self.rpiv / self.cp;
+        let pm = self.pad.preload;
+        // The film shape in terms of the raw basis (kept explicit so that h is exact at every point).
+        let hx = s.x / self.cp;
+        let hy = s.y / self.cp;
+        let hxi = s.pivot / self.cp;
+        let hd = rpiv_cp * s.tilt;
+        let film = |bs: &Basis, k: usize| {
+            1.0 - pm * bs.cos_p[k] - hx * bs.cos_t[k] - hy * bs.sin_t[k] + hxi * bs.cos_p[k]
+                - hd * bs.sin_p[k]
+        };
+        for f in 0..=n {
+            let h = film(&self.face, f);
+            self.h_face[f] = h;
+            let g = self.flow.factors(h * self.cp, omega);
+            self.a_face[f] = g.gs * h * h * h;
+        }
+        let (vx, vy) = (s.vx / self.cp, s.vy / self.cp);
+        let (vxi, vd) = (s.pivot_rate / self.cp, rpiv_cp * s.tilt_rate);
+        for i in 0..n {
+            let h = film(&self.node, i);
+            self.h_node[i] = h;
+            let g = self.flow.factors(h * self.cp, omega);
+            self.c_node[i] = g.gz * h * h * h;
+            let bs = &self.node;
+            let hdot = -vx * bs.cos_t[i] - vy * bs.sin_t[i] + vxi * bs.cos_p[i] - vd * bs.sin_p[i];
+            self.rhs[i] =
+                -(6.0 * omega * (self.h_face[i + 1] - self.h_face[i]) / self.dtheta + 12.0 * hdot);
+        }
+        self.omega = omega;
+
+        // Axial modes: factor each mode's tridiagonal and solve with the z-uniform load.
+        for k in 0..m {
+            self.factor_mode(k);
+        }
+        for k in 0..m {
+            let bk = self.beta[k];
+            for i in 0..n {
+                self.work_col[i] = bk * self.rhs[i];
+            }
+            let (col, out) = (&self.work_col, &mut self.modes[k * n..(k + 1) * n]);
+            solve_mode(
+                &self.a_face,
+                self.inv_dt2,
+                &self.inv_d[k * n..(k + 1) * n],
+                col,
+                out,
+            );
+        }
+        modes_to_field(n, m, &self.modes, &self.sines, &mut self.field);
+        let negative = self.field.iter().any(|&p| p < 0.0);
+        self.last_lcp_steps = 0;
+        self.path = match (self.cavitation, negative) {
+            (Cavitation::None, _) | (_, false) => {
+                self.cavitated.fill(false);
+                Path::Modal
+            }
+            (Cavitation::Gumbel, true) => {
+                for (p, c) in self.field.iter_mut().zip(self.cavitated.iter_mut()) {
+                    *c = *p <= 0.0;
+                    *p = p.max(0.0);
+                }
+                Path::Clipped
+            }
+            (Cavitation::Reynolds, true) => {
+                if !self.cavitated.iter().any(|&c| c) {
+                    // Cold start of the active set: where the full film goes negative.
+                    for (c, &p) in self.cavitated.iter_mut().zip(&self.field) {
+                        *c = p < 0.0;
+                    }
+                }
+                let st = Stencil {
+                    a_face: &self.a_face,
+                    c_node: &self.c_node,
+                    inv_dt2: self.inv_dt2,
+                    inv_dz2: self.inv_dz2,
+                };
+                let out = lcp::solve_swift_stieber(
+                    &mut self.chol,
+                    &st,
+                    &self.rhs,
+                    &mut self.cavitated,
+                    &mut self.field,
+                    &mut self.work_field,
+                )
+                .map_err(|e| SolveError::NoConvergence {
+                    what: e.into(),
+                    iterations: 200,
+                    residual: f64::NAN,
+                })?;
+                self.last_lcp_steps = out.iterations;
+                Path::ActiveSet
+            }
+        };
+        self.solved = true;
+        let mut loads = match self.path {
+            Path::Modal => {
+                axial_integral_modes(n, m, &self.modes, &self.zeta, &mut self.work_col);
+                self.functionals(&self.work_col)
+            }
+            _ => {
+                axial_integral_field(n, m, self.dz, &self.field, &mut self.work_col);
+                self.functionals(&self.work_col)
+            }
+        };
+        let pmax = self.field.iter().fold(0.0f64, |a, &p| a.max(p));
+        loads.min_film = min_film;
+        loads.max_pressure = pmax * self.pressure_scale;
+        loads.loaded = match self.path {
+            Path::Modal => self.field.iter().any(|&p| p != 0.0),
+            _ => self.field.iter().any(|&p| p > 0.0),
+        };
+        Ok(loads)
+    }
+
+    /// LDLᵀ pivots of mode k's tridiagonal matrix for the current film.
+    fn factor_mode(&mut self, k: usize) {
+        let n = self.n;
+        let (a, c, e) = (&self.a_face, &self.c_node, self.eig[k]);
+        let inv_d = &mut self.inv_d[k * n..(k + 1) * n];
+        let mut prev_off = 0.0;
+        let mut prev_inv = 0.0;
+        for i in 0..n {
+            let diag = (a[i] + a[i + 1]) * self.inv_dt2 + c[i] * e;
+            let d = diag - prev_off * prev_off * prev_inv;
+            inv_d[i] = 1.0 / d;
+            prev_off = -a[i + 1] * self.inv_dt2;
+            prev_inv = inv_d[i];
+        }
+    }
+
+    /// Loads from the axial integrals `col[i]` = ∫ p̄ dz̄ at each interior node.
+    fn functionals(&self, col: &[f64]) -> PadLoads {
+        let (mut sc, mut ss, mut sp, mut cpp) = (0.0, 0.0, 0.0, 0.0);
+        for (i, &v) in col.iter().enumerate() {
+            sc += self.node.cos_t[i] * v;
+            ss += self.node.sin_t[i] * v;
+            sp += self.node.sin_p[i] * v;
+            cpp += self.node.cos_p[i] * v;
+        }
+        let f = self.force_scale * self.dtheta;
+        PadLoads {
+            fx: -f * sc,
+            fy: -f * ss,
+            moment: -self.rpiv * f * sp,
+            radial: f * cpp,
+            ..Default::default()
+        }
+    }
+
+    /// Film stiffness and damping matrices at the state of the last successful [`solve`].
+    ///
+    /// Derived from the linearised Reynolds equation: for a velocity DOF the right-hand side is
+    /// the squeeze term's coefficient; for a displacement DOF it is the change of the Couette
+    /// term minus the change of the operator (film conductance, including the turbulence
+    /// factors' dependence on h) applied to the static pressure. Cavitated nodes keep p′ = 0
+    /// (Swift–Stieber), or p′ is discarded where p was clipped (Gümbel).
+    ///
+    /// [`solve`]: PadFilm::solve
+    pub fn coefficients(&mut self) -> PadCoefficients {
+        self.prepare_perturbation();
+        let mut stiffness = Matrix4::zeros();
+        let mut damping = Matrix4::zeros();
+        for dof in 0..4 {
+            stiffness.set_column(dof, &self.column(true, dof));
+            damping.set_column(dof, &self.column(false, dof));
+        }
+        PadCoefficients { stiffness, damping }
+    }
+
+    /// Stiffness columns `−∂F/∂q_b` for the listed DOFs only (Newton Jacobians need one or two).
+    pub fn stiffness_columns(&mut self, dofs: &[usize], out: &mut [Vector4<f64>]) {
+        self.prepare_perturbation();
+        for (o, &d) in out.iter_mut().zip(dofs) {
+            *o = self.column(true, d);
+        }
+    }
+
+    /// Conductance derivatives d(g h̄³)/dh̄ at the last solved state.
+    fn prepare_perturbation(&mut self) {
+        assert!(
+            self.solved,
+            "PadFilm perturbation requested without a successful solve"
+        );
+        for f in 0..=self.n {
+            let h = self.h_face[f];
+            let g = self.flow.factors(h * self.cp, self.omega);
+            self.da_face[f] = 3.0 * g.gs * h * h + g.dgs_dh * self.cp * h * h * h;
+        }
+        for i in 0..self.n {
+            let h = self.h_node[i];
+            let g = self.flow.factors(h * self.cp, self.omega);
+            self.dc_node[i] = 3.0 * g.gz * h * h + g.dgz_dh * self.cp * h * h * h;
+        }
+    }
+
+    /// One column of K (displacement) or B (velocity): −(δFx, δFy, δM, δFr) per unit δq_b.
+    fn column(&mut self, displacement: bool, dof: usize) -> Vector4<f64> {
+        let n = self.n;
+        for i in 0..n {
+            self.work_col[i] = if displacement {
+                // Change of the Couette term 6Ω ∂h̄/∂θ.
+                let d1 = self.face.dh(i + 1, dof, self.cp, self.rpiv);
+                let d0 = self.face.dh(i, dof, self.cp, self.rpiv);
+                -6.0 * self.omega * (d1 - d0) / self.dtheta
+            } else {
+                // Squeeze term 12 ∂h̄/∂t.
+                -12.0 * self.node.dh(i, dof, self.cp, self.rpiv)
+            };
+        }
+        let l = self.perturbation(displacement, dof);
+        Vector4::new(-l.fx, -l.fy, -l.moment, -l.radial)
+    }
+
+    /// Load perturbation for the uniform right-hand side in `work_col`, plus (for a displacement)
+    /// the operator change for DOF `dof` applied to the static field.
+    fn perturbation(&mut self, displacement: bool, dof: usize) -> PadLoads {
+        let (n, m) = (self.n, self.m);
+        let (cp, rpiv) = (self.cp, self.rpiv);
+        match self.path {
+            Path::Modal | Path::Clipped => {
+                for k in 0..m {
+                    let bk = self.beta[k];
+                    let ek = self.eig[k];
+                    let pk = &self.modes[k * n..(k + 1) * n];
+                    let rk = &mut self.work_field[..n];
+                    for i in 0..n {
+                        let mut r = bk * self.work_col[i];
+                        if displacement {
+                            let al =
+                                self.da_face[i] * self.face.dh(i, dof, cp, rpiv) * self.inv_dt2;
+                            let ar = self.da_face[i + 1]
+                                * self.face.dh(i + 1, dof, cp, rpiv)
+                                * self.inv_dt2;
+                            let cz = self.dc_node[i] * self.node.dh(i, dof, cp, rpiv) * ek;
+                            let pw = if i > 0 { pk[i - 1] } else { 0.0 };
+                            let pe = if i + 1 < n { pk[i + 1] } else { 0.0 };
+                            r -= (al + ar + cz) * pk[i] - al * pw - ar * pe;
+                        }
+                        rk[i] = r;
+                    }
+                    let (rk, out) = (
+                        &self.work_field[..n],
+                        &mut self.work_modes[k * n..(k + 1) * n],
+                    );
+                    solve_mode(
+                        &self.a_face,
+                        self.inv_dt2,
+                        &self.inv_d[k * n..(k + 1) * n],
+                        rk,
+                        out,
+                    );
+                }
+                if self.path == Path::Modal {
+                    let mut col = std::mem::take(&mut self.work_col);
+                    axial_integral_modes(n, m, &self.work_modes, &self.zeta, &mut col);
+                    let l = self.functionals(&col);
+                    self.work_col = col;
+                    l
+                } else {
+                    modes_to_field(n, m, &self.work_modes, &self.sines, &mut self.work_field);
+                    for (p, &c) in self.work_field.iter_mut().zip(&self.cavitated) {
+                        if c {
+                            *p = 0.0;
+                        }
+                    }
+                    let mut col = std::mem::take(&mut self.work_col);
+                    axial_integral_field(n, m, self.dz, &self.work_field, &mut col);
+                    let l = self.functionals(&col);
+                    self.work_col = col;
+                    l
+                }
+            }
+            Path::ActiveSet => {
+                let rhs = &mut self.work_field;
+                if displacement {
+                    for f in 0..=n {
+                        self.a_pert[f] = self.da_face[f] * self.face.dh(f, dof, cp, rpiv);
+                    }
+                    for i in 0..n {
+                        self.c_pert[i] = self.dc_node[i] * self.node.dh(i, dof, cp, rpiv);
+                    }
+                    let st = Stencil {
+                        a_face: &self.a_pert,
+                        c_node: &self.c_pert,
+                        inv_dt2: self.inv_dt2,
+                        inv_dz2: self.inv_dz2,
+                    };
+                    st.apply(n, m, &self.field, rhs);
+                } else {
+                    rhs.fill(0.0);
+                }
+                // Right-hand side on the free nodes, scaled like the factorised rows.
+                for r in 0..n * m {
+                    let j = r % m + 1;
+                    rhs[r] = if self.cavitated[r] {
+                        0.0
+                    } else {
+                        lcp::row_weight(j, m) * (self.work_col[r / m] - rhs[r])
+                    };
+                }
+                self.chol.solve(rhs);
+                let mut col = std::mem::take(&mut self.work_col);
+                axial_integral_field(n, m, self.dz, &self.work_field, &mut col);
+                let l = self.functionals(&col);
+                self.work_col = col;
+                l
+            }
+        }
+    }
+
+    /// Dimensional pressure [Pa] of the last solve on the whole pad grid, `(nθ + 1) × (nz + 1)`
+    /// values, row-major in θ (leading edge first), including the zero boundary.
+    pub fn pressure_field(&self, out: &mut Vec<f64>) {
+        let (n, m) = (self.n, self.m);
+        let nz = 2 * m;
+        out.clear();
+        out.resize((n + 2) * (nz + 1), 0.0);
+        for i in 0..n {
+            for j in 1..nz {
+                let jj = if j <= m { j } else { nz - j };
+                out[(i + 1) * (nz + 1) + j] = self.field[i * m + jj - 1] * self.pressure_scale;
+            }
+        }
+    }
+
+    /// Grid shape `(nθ + 1, nz + 1)` of [`pressure_field`](PadFilm::pressure_field).
+    pub fn grid_shape(&self) -> (usize, usize) {
+        (self.n + 2, 2 * self.m + 1)
+    }
+}
+
+/// Solve one mode's tridiagonal system with its stored LDLᵀ pivots.
+#[inline]
+fn solve_mode(a_face: &[f64], inv_dt2: f64, inv_d: &[f64], rhs: &[f64], out: &mut [f64]) {
+    let n = rhs.len();
+    let mut prev = 0.0;
+    for i in 0..n {
+        let y = if i == 0 {
+            rhs[0]
+        } else {
+            rhs[i] + a_face[i] * inv_dt2 * inv_d[i - 1] * prev
+        };
+        out[i] = y;
+        prev = y;
+    }
+    let mut next = out[n - 1] * inv_d[n - 1];
+    out[n - 1] = next;
+    for i in (0..n - 1).rev() {
+        next = (out[i] + a_face[i + 1] * inv_dt2 * next) * inv_d[i];
+        out[i] = next;
+    }
+}
+
+fn modes_to_field(n: usize, m: usize, modes: &[f64], sines: &[f64], field: &mut [f64]) {
+    for i in 0..n {
+        let row = &mut field[i * m..(i + 1) * m];
+        row.fill(0.0);
+        for k in 0..m {
+            let pk = modes[k * n + i];
+            let s = &sines[k * m..(k + 1) * m];
+            for j in 0..m {
+                row[j] += pk * s[j];
+            }
+        }
+    }
+}
+
+fn axial_integral_modes(n: usize, m: usize, modes: &[f64], zeta: &[f64], col: &mut [f64]) {
+    col.fill(0.0);
+    for k in 0..m {
+        for i in 0..n {
+            col[i] += zeta[k] * modes[k * n + i];
+        }
+    }
+}
+
+fn axial_integral_field(n: usize, m: usize, dz: f64, field: &[f64], col: &mut [f64]) {
+    for i in 0..n {
+        let row = &field[i * m..(i + 1) * m];
+        col[i] = dz * (2.0 * row[..m - 1].iter().sum::<f64>() + row[m - 1]);
+    }
+}
