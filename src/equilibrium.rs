@@ -269,6 +269,22 @@ pub fn equilibrium_from(
     })
 }
 
+/// The film force on the journal held at (x, y), with every pad re-solved into its own
+/// equilibrium (tilt, pivot deflection) starting from `pads`, which receives the new pad state.
+/// Its slope is the static stiffness that the ω → 0 reduction must reproduce.
+pub fn force_with_pads_in_equilibrium(
+    model: &mut BearingModel,
+    x: f64,
+    y: f64,
+    omega: f64,
+    pads: &mut [PadMotion],
+) -> Result<(f64, f64), SolveError> {
+    let n = pads.len();
+    let (mut l, mut u) = (vec![PadLoads::default(); n], vec![false; n]);
+    let kpiv = model.bearing.pivot_stiffness;
+    solve_pads(&mut model.films, x, y, omega, kpiv, pads, &mut l, &mut u)
+}
+
 /// Newton step Δ = Ks⁻¹ R, pseudo-inverse where Ks is singular, a small step along the residual
 /// when nothing carries load yet.
 fn newton_step(ks: &Matrix2<f64>, rx: f64, ry: f64, cp: f64) -> (f64, f64) {
