@@ -11,18 +11,23 @@
 //!
 //! # Pads that carry no load
 //! Write the film of a pad as h = Cp − e′ cos φ − d sin φ with e′ = Cp m + e_r − ξ and
-//! d = e_t + Rpiv δ (e_r, e_t: journal displacement along and across the pivot line). When
-//! e′ ≤ 0 (no preload, or the journal has moved away from the pad by more than the preload) the
-//! film diverges everywhere for every d ≤ d* = e′ tan φ_trailing, the pad carries exactly
-//! nothing, and any such tilt satisfies M = 0; any larger d makes the trailing part converge and
-//! the moment pushes the pad back. The tilt is then **not unique**. tiltpad's documented
-//! choice: an unloaded pad sits at d = d*, the boundary of that set, where its trailing edge is
-//! parallel to the journal — the limit of the loaded solution as the pad's load goes to zero, and
-//! the position from which the pad picks up load first. Such a pad has zero film coefficients
-//! and is left out of the condensation ([`crate::reduction`]).
-//! A pad with e′ > 0 always carries load: its moment is positive just above d* = e′ tan φ_leading
-//! (converging leading part) and negative near trailing-edge contact, and its tilt is the root in
-//! between.
+//! d = e_t + Rpiv δ (e_r, e_t: journal displacement along and across the pivot line). For every
+//! d ≤ d* = min over the arc of e′ tan φ the film diverges everywhere, the pad carries exactly
+//! nothing, and any such tilt satisfies M = 0: the tilt of an unloaded pad is **not unique**.
+//!
+//! - e′ > 0 (preload exceeds the journal's retreat): the moment is positive just above d*
+//!   (converging leading part) and negative near trailing-edge contact; the pad always carries
+//!   load and its tilt is the root in between.
+//! - e′ ≤ 0: the moment is negative just above d* (converging trailing part). An offset pivot can
+//!   still balance a positive-moment film further up (the plane-slider case e′ = 0); the stable
+//!   tilt is then the highest crossing of M from + to −, found by scanning down from trailing
+//!   contact. If M is nowhere positive the pad is unloaded.
+//!
+//! tiltpad's documented choice for an unloaded pad: it sits at d = d*, the boundary of the
+//! zero-load set, where its film is parallel to the journal at one edge — the limit of the loaded
+//! solution as the pad's load goes to zero and the position from which it picks up load first.
+//! Such a pad has zero film coefficients and is left out of the condensation
+//! ([`crate::reduction`]); it is reported with `unloaded: true`.
 
 use nalgebra::{Matrix2, Vector4};
 
@@ -361,6 +366,21 @@ pub fn solve_pad(
     kpiv: Option<f64>,
     guess: PadMotion,
 ) -> Result<(PadMotion, PadLoads, bool), SolveError> {
+    let (motion, loads, unloaded) = solve_pad_raw(film, x, y, omega, kpiv, guess)?;
+    // A vanishing load (a pad at the edge of the zero-load set) has round-off film matrices:
+    // it counts as unloaded.
+    let negligible = loads.fx.hypot(loads.fy) < film.negligible_load(omega);
+    Ok((motion, loads, unloaded || negligible))
+}
+
+fn solve_pad_raw(
+    film: &mut PadFilm,
+    x: f64,
+    y: f64,
+    omega: f64,
+    kpiv: Option<f64>,
+    guess: PadMotion,
+) -> Result<(PadMotion, PadLoads, bool), SolveError> {
     let pad = *film.pad();
     if pad.fixed {
         let l = film.solve(
@@ -408,7 +428,11 @@ fn solve_tilt(
     let cp = film.clearance();
     let rpiv = film.pivot_radius();
     let (e_r, e_t) = pivot_frame(film, x, y);
-    let e = cp * pad.preload + e_r - xi;
+    let mut e = cp * pad.preload + e_r - xi;
+    if e.abs() < 1e-12 * cp {
+        // Round-off of the pivot-frame projection: a pad exactly at zero effective preload.
+        e = 0.0;
+    }
     let (pl, pt) = (pad.phi_leading(), pad.phi_trailing());
     let floor = 1e-4 * cp;
     if e >= cp - floor {
@@ -426,17 +450,54 @@ fn solve_tilt(
         pivot: xi,
         ..Default::default()
     };
-    if e <= 0.0 {
-        let d = e * pt.tan();
-        let l = film.solve(&state(d), omega)?;
-        return Ok(((d - e_t) / rpiv, l, !l.loaded));
-    }
-    // Bracket: above the zero-load boundary, below trailing-edge contact, leading edge open.
+    // Feasible range: leading and trailing edges and the interior minimum stay open.
     let inner = ((cp - floor).powi(2) - e * e).sqrt();
     let mut hi = ((cp - floor - e * pt.cos()) / pt.sin()).min(inner);
-    let mut lo = (e * pl.tan())
-        .max((cp - floor - e * pl.cos()) / pl.sin())
-        .max(-inner);
+    let feasible_lo = ((cp - floor - e * pl.cos()) / pl.sin()).max(-inner);
+    let mut d = rpiv * guess + e_t;
+    let mut lo;
+    if e > 0.0 {
+        // Moment positive just above the zero-load boundary, negative near trailing contact.
+        lo = (e * pl.tan()).max(feasible_lo);
+        if !(d > lo && d < hi) {
+            d = if 0.0 > lo && 0.0 < hi {
+                0.0
+            } else {
+                0.5 * (lo + hi)
+            };
+        }
+    } else {
+        // Moment negative just above the zero-load boundary d*: the pad carries load only if a
+        // positive-moment tilt exists further up; the stable tilt is the highest + to − crossing.
+        let d_star = e * pt.tan();
+        let bottom = d_star.max(feasible_lo);
+        let mut positive = None;
+        if d > bottom && d < hi && film.solve(&state(d), omega)?.moment > 0.0 {
+            positive = Some(d);
+        } else {
+            const SCAN: usize = 16;
+            for k in 1..SCAN {
+                let dk = hi - (hi - bottom) * k as f64 / SCAN as f64;
+                if film.solve(&state(dk), omega)?.moment > 0.0 {
+                    positive = Some(dk);
+                    break;
+                }
+                hi = dk;
+            }
+        }
+        match positive {
+            Some(dp) => {
+                lo = dp;
+                if !(d > lo && d < hi) {
+                    d = 0.5 * (lo + hi);
+                }
+            }
+            None => {
+                let l = film.solve(&state(d_star), omega)?;
+                return Ok(((d_star - e_t) / rpiv, l, !l.loaded));
+            }
+        }
+    }
     if !(lo < hi) {
         return Err(SolveError::FilmCollapse {
             detail: format!(
@@ -444,14 +505,6 @@ fn solve_tilt(
                 pad.pivot_angle.to_degrees()
             ),
         });
-    }
-    let mut d = rpiv * guess + e_t;
-    if !(d > lo && d < hi) {
-        d = if 0.0 > lo && 0.0 < hi {
-            0.0
-        } else {
-            0.5 * (lo + hi)
-        };
     }
     let mut col = [Vector4::zeros()];
     for _ in 0..200 {

@@ -132,6 +132,8 @@ pub struct PadFilm {
     inv_dz2: f64,
     /// Axial trapezoid weight of a half-pad row (mid-plane row has half of it).
     dz: f64,
+    /// L / R.
+    l_over_r: f64,
     cp: f64,
     rpiv: f64,
     /// μ R⁴ / Cp²: force per unit of ∫∫ p̄ dθ dz̄.
@@ -215,6 +217,7 @@ impl PadFilm {
             inv_dt2: 1.0 / (dtheta * dtheta),
             inv_dz2: 1.0 / (dz * dz),
             dz,
+            l_over_r: bearing.length / bearing.radius,
             cp,
             rpiv: bearing.pivot_radius(),
             force_scale: mu * r.powi(4) / (cp * cp),
@@ -252,6 +255,12 @@ impl PadFilm {
     /// The pad this film belongs to.
     pub fn pad(&self) -> &PadGeometry {
         &self.pad
+    }
+
+    /// A load [N] below which this pad counts as carrying nothing at spin speed `omega`:
+    /// 1e-9 of the film's natural force scale μ Ω R³ L / Cp².
+    pub fn negligible_load(&self, omega: f64) -> f64 {
+        1e-9 * self.force_scale * omega.abs() * self.l_over_r
     }
 
     /// Machined pad clearance Cp [m].
