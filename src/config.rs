@@ -171,10 +171,7 @@ impl OperatingPoint {
         positive("operating.speed_rpm", speed_rpm)?;
         finite("operating.load[0]", load[0])?;
         finite("operating.load[1]", load[1])?;
-        Ok(OperatingPoint {
-            omega: rpm_to_rad_s(speed_rpm),
-            load,
-        })
+        Ok(OperatingPoint { omega: rpm_to_rad_s(speed_rpm), load })
     }
 
     /// Magnitude of the load [N].
@@ -219,10 +216,7 @@ impl BearingConfig {
             return Err(InputError::new(
                 "pad_clearance",
                 cp,
-                format!(
-                    "(0, {:.3e}] m (2 % of the journal radius: the film must be thin)",
-                    0.02 * radius
-                ),
+                format!("(0, {:.3e}] m (2 % of the journal radius: the film must be thin)", 0.02 * radius),
             ));
         }
         let pads = self.pad_list()?;
@@ -232,27 +226,14 @@ impl BearingConfig {
             Some(t) => non_negative("pad_thickness", t)?,
             None => 0.0,
         };
-        let density_pad = self
-            .pad_density
-            .map(|r| positive("pad_density", r))
-            .transpose()?;
+        let density_pad = self.pad_density.map(|r| positive("pad_density", r)).transpose()?;
         if density_pad.is_some() && self.pad_thickness.is_none() {
-            return Err(InputError::new(
-                "pad_thickness",
-                "missing",
-                "a thickness > 0 m when pad_density is given",
-            ));
+            return Err(InputError::new("pad_thickness", "missing", "a thickness > 0 m when pad_density is given"));
         }
         let (derived_inertia, derived_mass) = match density_pad {
-            Some(rho) if thickness > 0.0 => {
-                sector_inertia(&pads, radius, cp, thickness, length, rho)
-            }
+            Some(rho) if thickness > 0.0 => sector_inertia(&pads, radius, cp, thickness, length, rho),
             Some(_) => {
-                return Err(InputError::new(
-                    "pad_thickness",
-                    thickness,
-                    "> 0 m when pad_density is given",
-                ));
+                return Err(InputError::new("pad_thickness", thickness, "> 0 m when pad_density is given"));
             }
             None => (0.0, 0.0),
         };
@@ -264,21 +245,14 @@ impl BearingConfig {
             Some(m) => non_negative("pad_mass", m)?,
             None => derived_mass,
         };
-        let pivot_stiffness = self
-            .pivot_stiffness
-            .map(|k| positive("pivot_stiffness", k))
-            .transpose()?;
+        let pivot_stiffness = self.pivot_stiffness.map(|k| positive("pivot_stiffness", k)).transpose()?;
 
         let viscosity = positive("lubricant.viscosity", self.lubricant.viscosity)?;
         let density = positive("lubricant.density", self.lubricant.density)?;
         let transition_reynolds = match self.turbulence {
             TurbulenceConfig::Laminar => {
                 if self.transition_reynolds.is_some() {
-                    return Err(InputError::new(
-                        "transition_reynolds",
-                        "given",
-                        "only with \"turbulence\": \"auto\"",
-                    ));
+                    return Err(InputError::new("transition_reynolds", "given", "only with \"turbulence\": \"auto\""));
                 }
                 None
             }
@@ -296,11 +270,7 @@ impl BearingConfig {
             None => Grid::default(),
             Some(g) => {
                 if !(4..=2000).contains(&g.circumferential) {
-                    return Err(InputError::new(
-                        "grid.circumferential",
-                        g.circumferential,
-                        "an integer in [4, 2000]",
-                    ));
+                    return Err(InputError::new("grid.circumferential", g.circumferential, "an integer in [4, 2000]"));
                 }
                 if !(2..=400).contains(&g.axial) || g.axial % 2 != 0 {
                     return Err(InputError::new(
@@ -309,10 +279,7 @@ impl BearingConfig {
                         "an even integer in [2, 400] (the mid-plane is a grid node)",
                     ));
                 }
-                Grid {
-                    circumferential: g.circumferential as usize,
-                    axial: g.axial as usize,
-                }
+                Grid { circumferential: g.circumferential as usize, axial: g.axial as usize }
             }
         };
         Ok(Bearing {
@@ -335,21 +302,14 @@ impl BearingConfig {
 
     /// The operating point of the file, if it has one.
     pub fn operating_point(&self) -> Result<Option<OperatingPoint>, InputError> {
-        self.operating
-            .as_ref()
-            .map(|op| OperatingPoint::new(op.speed_rpm, op.load.components()))
-            .transpose()
+        self.operating.as_ref().map(|op| OperatingPoint::new(op.speed_rpm, op.load.components())).transpose()
     }
 
     fn pad_list(&self) -> Result<Vec<PadGeometry>, InputError> {
         match &self.pads {
             PadsConfig::Uniform(u) => {
                 if !(1..=16).contains(&u.count) {
-                    return Err(InputError::new(
-                        "pads.count",
-                        u.count,
-                        "an integer in [1, 16]",
-                    ));
+                    return Err(InputError::new("pads.count", u.count, "an integer in [1, 16]"));
                 }
                 finite("pads.first_pivot_deg", u.first_pivot_deg)?;
                 let pitch = 360.0 / u.count as f64;
@@ -368,25 +328,14 @@ impl BearingConfig {
             }
             PadsConfig::List(list) => {
                 if list.is_empty() || list.len() > 16 {
-                    return Err(InputError::new(
-                        "pads",
-                        format!("{} pads", list.len()),
-                        "1 to 16 pads",
-                    ));
+                    return Err(InputError::new("pads", format!("{} pads", list.len()), "1 to 16 pads"));
                 }
                 list.iter()
                     .enumerate()
                     .map(|(i, p)| {
                         let f = format!("pads[{i}]");
                         finite(&format!("{f}.pivot_deg"), p.pivot_deg)?;
-                        pad_geometry(
-                            &f,
-                            p.pivot_deg,
-                            p.arc_deg,
-                            p.pivot_offset,
-                            p.preload,
-                            p.fixed,
-                        )
+                        pad_geometry(&f, p.pivot_deg, p.arc_deg, p.pivot_offset, p.preload, p.fixed)
                     })
                     .collect()
             }
@@ -407,34 +356,16 @@ fn pad_geometry(
         return Err(InputError::new(
             format!("{field}.arc_deg"),
             arc_deg,
-            if fixed {
-                "(0, 360] degrees"
-            } else {
-                "(0, 170] degrees for a tilting pad"
-            },
+            if fixed { "(0, 360] degrees" } else { "(0, 170] degrees for a tilting pad" },
         ));
     }
     if !(offset.is_finite() && offset > 0.0 && offset < 1.0) {
-        return Err(InputError::new(
-            format!("{field}.pivot_offset"),
-            offset,
-            "(0, 1), measured from the leading edge",
-        ));
+        return Err(InputError::new(format!("{field}.pivot_offset"), offset, "(0, 1), measured from the leading edge"));
     }
     if !(preload.is_finite() && (0.0..1.0).contains(&preload)) {
-        return Err(InputError::new(
-            format!("{field}.preload"),
-            preload,
-            "[0, 1)",
-        ));
+        return Err(InputError::new(format!("{field}.preload"), preload, "[0, 1)"));
     }
-    Ok(PadGeometry {
-        pivot_angle: pivot_deg.to_radians(),
-        arc: arc_deg.to_radians(),
-        offset,
-        preload,
-        fixed,
-    })
+    Ok(PadGeometry { pivot_angle: pivot_deg.to_radians(), arc: arc_deg.to_radians(), offset, preload, fixed })
 }
 
 fn check_overlap(pads: &[PadGeometry]) -> Result<(), InputError> {
@@ -458,18 +389,11 @@ fn check_overlap(pads: &[PadGeometry]) -> Result<(), InputError> {
     for k in 0..spans.len() {
         let (_, end, i) = spans[k];
         let (next_start, _, j) = spans[(k + 1) % spans.len()];
-        let next_start = if k + 1 == spans.len() {
-            next_start + 2.0 * PI
-        } else {
-            next_start
-        };
+        let next_start = if k + 1 == spans.len() { next_start + 2.0 * PI } else { next_start };
         if spans.len() > 1 && end > next_start + 1e-9 {
             return Err(InputError::new(
                 format!("pads[{j}]"),
-                format!(
-                    "overlaps pads[{i}] by {:.3} degrees",
-                    (end - next_start).to_degrees()
-                ),
+                format!("overlaps pads[{i}] by {:.3} degrees", (end - next_start).to_degrees()),
                 "pads that do not overlap",
             ));
         }
@@ -480,14 +404,7 @@ fn check_overlap(pads: &[PadGeometry]) -> Result<(), InputError> {
 /// Inertia about the pivot and mass of the pads, modelled as annular sectors of inner radius
 /// R + Cp and outer radius R + Cp + t, with the pivot on the outer surface. All pads share the
 /// value of the first (the config carries one value for all pads).
-fn sector_inertia(
-    pads: &[PadGeometry],
-    radius: f64,
-    cp: f64,
-    t: f64,
-    length: f64,
-    rho: f64,
-) -> (f64, f64) {
+fn sector_inertia(pads: &[PadGeometry], radius: f64, cp: f64, t: f64, length: f64, rho: f64) -> (f64, f64) {
     let p = &pads[0];
     let (ri, ro) = (radius + cp, radius + cp + t);
     let beta = p.arc;

@@ -23,6 +23,14 @@
 //!   tilt is then the highest crossing of M from + to −, found by scanning down from trailing
 //!   contact. If M is nowhere positive the pad is unloaded.
 //!
+//! Such a pad (e′ ≤ 0 with a loaded state further up) is **bistable**: at d* it carries nothing
+//! and a small disturbance decays (M < 0 just above d*); on the upper root it carries load. The
+//! loaded state keeps the load continuous through e′ = 0 (the offset-pivot plane slider) and
+//! ends where the positive moment hump vanishes (a saddle-node), where the load jumps.
+//! [`equilibrium`] takes the loaded state; when the requested load falls inside such a jump, no
+//! equilibrium exists that way and it takes the unloaded state of bistable pads instead
+//! ([`Bistable`]).
+//!
 //! tiltpad's documented choice for an unloaded pad: it sits at d = d*, the boundary of the
 //! zero-load set, where its film is parallel to the journal at one edge — the limit of the loaded
 //! solution as the pad's load goes to zero and the position from which it picks up load first.
@@ -81,32 +89,15 @@ impl Equilibrium {
         if self.x == 0.0 && self.y == 0.0 {
             return 0.0;
         }
-        let load_dir = if self.load[0] == 0.0 && self.load[1] == 0.0 {
-            0.0
-        } else {
-            self.load[1].atan2(self.load[0])
-        };
+        let load_dir = if self.load[0] == 0.0 && self.load[1] == 0.0 { 0.0 } else { self.load[1].atan2(self.load[0]) };
         let a = self.y.atan2(self.x) - load_dir;
         (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
     }
 
     /// Journal and pad motion at this equilibrium (for starting a transient).
     pub fn motion(&self) -> (Journal, Vec<PadMotion>) {
-        let j = Journal {
-            x: self.x,
-            y: self.y,
-            vx: 0.0,
-            vy: 0.0,
-        };
-        let pads = self
-            .pads
-            .iter()
-            .map(|p| PadMotion {
-                tilt: p.tilt,
-                pivot: p.pivot,
-                ..Default::default()
-            })
-            .collect();
+        let j = Journal { x: self.x, y: self.y, vx: 0.0, vy: 0.0 };
+        let pads = self.pads.iter().map(|p| PadMotion { tilt: p.tilt, pivot: p.pivot, ..Default::default() }).collect();
         (j, pads)
     }
 
@@ -130,11 +121,17 @@ impl Equilibrium {
     /// Bearing coefficients at the given frequency ratios Λ = ω/Ω.
     pub fn coefficients(&self, model: &BearingModel, ratios: &[f64]) -> Vec<BearingCoefficients> {
         let dynamics = self.dynamics(model);
-        ratios
-            .iter()
-            .map(|&r| BearingCoefficients::at_ratio(&dynamics, r, self.omega))
-            .collect()
+        ratios.iter().map(|&r| BearingCoefficients::at_ratio(&dynamics, r, self.omega)).collect()
     }
+}
+
+/// Which stable state a bistable pad takes (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bistable {
+    /// The loaded state, wherever it exists.
+    Loaded,
+    /// The unloaded state, whenever the journal has retreated past the preload (e′ ≤ 0).
+    Unloaded,
 }
 
 /// Settings of the equilibrium iteration.
@@ -143,23 +140,25 @@ pub struct Settings {
     /// Load residual tolerance relative to max(|W|, μΩR³L/Cp²).
     pub tolerance: f64,
     pub max_iterations: usize,
+    pub bistable: Bistable,
 }
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings {
-            tolerance: 1e-10,
-            max_iterations: 100,
-        }
+        Settings { tolerance: 1e-10, max_iterations: 100, bistable: Bistable::Loaded }
     }
 }
 
-/// Static equilibrium from a cold start (journal centred, pads aligned).
-pub fn equilibrium(
-    model: &mut BearingModel,
-    op: &OperatingPoint,
-) -> Result<Equilibrium, SolveError> {
-    equilibrium_from(model, op, None, Settings::default())
+/// Static equilibrium from a cold start (journal centred, pads aligned). Bistable pads take their
+/// loaded state; if no equilibrium exists that way (the load falls where a pad's loaded state
+/// ends), they take their unloaded state.
+pub fn equilibrium(model: &mut BearingModel, op: &OperatingPoint) -> Result<Equilibrium, SolveError> {
+    match equilibrium_from(model, op, None, Settings::default()) {
+        Err(SolveError::NoConvergence { .. }) => {
+            equilibrium_from(model, op, None, Settings { bistable: Bistable::Unloaded, ..Settings::default() })
+        }
+        other => other,
+    }
 }
 
 /// Static equilibrium starting from a previous solution (continuation in load or speed).
@@ -182,16 +181,9 @@ pub fn equilibrium_from(
     };
     let mut loads = vec![PadLoads::default(); pads.len()];
     let mut unloaded = vec![false; pads.len()];
-    let (mut fx, mut fy) = solve_pads(
-        &mut model.films,
-        x,
-        y,
-        omega,
-        kpiv,
-        &mut pads,
-        &mut loads,
-        &mut unloaded,
-    )?;
+    let branch = settings.bistable;
+    let (mut fx, mut fy) =
+        solve_pads(&mut model.films, x, y, omega, kpiv, branch, &mut pads, &mut loads, &mut unloaded)?;
     let mut iterations = 0;
     loop {
         let (rx, ry) = (fx + op.load[0], fy + op.load[1]);
@@ -200,11 +192,7 @@ pub fn equilibrium_from(
             break;
         }
         if iterations >= settings.max_iterations {
-            return Err(SolveError::NoConvergence {
-                what: "static equilibrium".into(),
-                iterations,
-                residual: rnorm,
-            });
+            return Err(SolveError::NoConvergence { what: "static equilibrium".into(), iterations, residual: rnorm });
         }
         iterations += 1;
         let ks = static_stiffness(model, &unloaded);
@@ -216,16 +204,7 @@ pub fn equilibrium_from(
             let mut trial = pads.clone();
             let mut tl = loads.clone();
             let mut tu = unloaded.clone();
-            match solve_pads(
-                &mut model.films,
-                tx,
-                ty,
-                omega,
-                kpiv,
-                &mut trial,
-                &mut tl,
-                &mut tu,
-            ) {
+            match solve_pads(&mut model.films, tx, ty, omega, kpiv, branch, &mut trial, &mut tl, &mut tu) {
                 Ok((nfx, nfy)) => {
                     let r_new = (nfx + op.load[0]).hypot(nfy + op.load[1]);
                     if r_new < (1.0 - 1e-4 * t) * rnorm || r_new <= tol {
@@ -243,7 +222,7 @@ pub fn equilibrium_from(
                 Err(e) => return Err(e),
             }
             t *= 0.5;
-            if t < 1e-12 {
+            if t < 1e-6 {
                 return Err(SolveError::NoConvergence {
                     what: "static equilibrium (line search)".into(),
                     iterations,
@@ -264,14 +243,7 @@ pub fn equilibrium_from(
             unloaded: unloaded[k],
         });
     }
-    Ok(Equilibrium {
-        omega,
-        load: op.load,
-        x,
-        y,
-        pads: out,
-        iterations,
-    })
+    Ok(Equilibrium { omega, load: op.load, x, y, pads: out, iterations })
 }
 
 /// The film force on the journal held at (x, y), with every pad re-solved into its own
@@ -287,7 +259,7 @@ pub fn force_with_pads_in_equilibrium(
     let n = pads.len();
     let (mut l, mut u) = (vec![PadLoads::default(); n], vec![false; n]);
     let kpiv = model.bearing.pivot_stiffness;
-    solve_pads(&mut model.films, x, y, omega, kpiv, pads, &mut l, &mut u)
+    solve_pads(&mut model.films, x, y, omega, kpiv, Bistable::Loaded, pads, &mut l, &mut u)
 }
 
 /// Newton step Δ = Ks⁻¹ R, pseudo-inverse where Ks is singular, a small step along the residual
@@ -299,9 +271,7 @@ fn newton_step(ks: &Matrix2<f64>, rx: f64, ry: f64, cp: f64) -> (f64, f64) {
         let r = rx.hypot(ry);
         return (0.1 * cp * rx / r, 0.1 * cp * ry / r);
     }
-    let step = svd
-        .solve(&nalgebra::Vector2::new(rx, ry), 1e-9 * smax)
-        .expect("SVD with both factors computed");
+    let step = svd.solve(&nalgebra::Vector2::new(rx, ry), 1e-9 * smax).expect("SVD with both factors computed");
     (step[0], step[1])
 }
 
@@ -318,10 +288,7 @@ fn static_stiffness(model: &mut BearingModel, unloaded: &[bool]) -> Matrix2<f64>
         film.stiffness_columns(&[0, 1, 2, 3], &mut cols);
         let stiffness = nalgebra::Matrix4::from_columns(&cols);
         dynamics.push(PadDynamics {
-            coefficients: PadCoefficients {
-                stiffness,
-                damping: nalgebra::Matrix4::zeros(),
-            },
+            coefficients: PadCoefficients { stiffness, damping: nalgebra::Matrix4::zeros() },
             tilting: !g.fixed,
             pivot_stiffness: if g.fixed { None } else { b.pivot_stiffness },
             inertia: 0.0,
@@ -341,13 +308,14 @@ fn solve_pads(
     y: f64,
     omega: f64,
     kpiv: Option<f64>,
+    branch: Bistable,
     pads: &mut [PadMotion],
     loads: &mut [PadLoads],
     unloaded: &mut [bool],
 ) -> Result<(f64, f64), SolveError> {
     let (mut fx, mut fy) = (0.0, 0.0);
     for (k, film) in films.iter_mut().enumerate() {
-        let (motion, l, u) = solve_pad(film, x, y, omega, kpiv, pads[k])?;
+        let (motion, l, u) = solve_pad(film, x, y, omega, kpiv, branch, pads[k])?;
         pads[k] = motion;
         loads[k] = l;
         unloaded[k] = u;
@@ -364,9 +332,10 @@ pub fn solve_pad(
     y: f64,
     omega: f64,
     kpiv: Option<f64>,
+    branch: Bistable,
     guess: PadMotion,
 ) -> Result<(PadMotion, PadLoads, bool), SolveError> {
-    let (motion, loads, unloaded) = solve_pad_raw(film, x, y, omega, kpiv, guess)?;
+    let (motion, loads, unloaded) = solve_pad_raw(film, x, y, omega, kpiv, branch, guess)?;
     // A vanishing load (a pad at the edge of the zero-load set) has round-off film matrices:
     // it counts as unloaded.
     let negligible = loads.fx.hypot(loads.fy) < film.negligible_load(omega);
@@ -379,33 +348,23 @@ fn solve_pad_raw(
     y: f64,
     omega: f64,
     kpiv: Option<f64>,
+    branch: Bistable,
     guess: PadMotion,
 ) -> Result<(PadMotion, PadLoads, bool), SolveError> {
     let pad = *film.pad();
     if pad.fixed {
-        let l = film.solve(
-            &FilmState {
-                x,
-                y,
-                ..Default::default()
-            },
-            omega,
-        )?;
+        let l = film.solve(&FilmState { x, y, ..Default::default() }, omega)?;
         return Ok((PadMotion::default(), l, !l.loaded));
     }
     match kpiv {
         None => {
-            let (tilt, l, u) = solve_tilt(film, x, y, 0.0, omega, guess.tilt)?;
-            Ok((
-                PadMotion {
-                    tilt,
-                    ..Default::default()
-                },
-                l,
-                u,
-            ))
+            let (tilt, l, u) = solve_tilt(film, x, y, 0.0, omega, branch, guess.tilt)?;
+            Ok((PadMotion { tilt, ..Default::default() }, l, u))
         }
-        Some(kp) => solve_flexible(film, x, y, omega, kp, guess),
+        Some(kp) => match flexible_newton(film, x, y, omega, kp, guess) {
+            Some(done) => Ok(done),
+            None => solve_flexible(film, x, y, omega, kp, branch, guess),
+        },
     }
 }
 
@@ -422,6 +381,7 @@ fn solve_tilt(
     y: f64,
     xi: f64,
     omega: f64,
+    branch: Bistable,
     guess: f64,
 ) -> Result<(f64, PadLoads, bool), SolveError> {
     let pad = *film.pad();
@@ -437,34 +397,26 @@ fn solve_tilt(
     let floor = 1e-4 * cp;
     if e >= cp - floor {
         return Err(SolveError::FilmCollapse {
-            detail: format!(
-                "pad at {:.1} deg: the journal reaches the pad at its pivot",
-                pad.pivot_angle.to_degrees()
-            ),
+            detail: format!("pad at {:.1} deg: the journal reaches the pad at its pivot", pad.pivot_angle.to_degrees()),
         });
     }
-    let state = |d: f64| FilmState {
-        x,
-        y,
-        tilt: (d - e_t) / rpiv,
-        pivot: xi,
-        ..Default::default()
-    };
+    let state = |d: f64| FilmState { x, y, tilt: (d - e_t) / rpiv, pivot: xi, ..Default::default() };
     // Feasible range: leading and trailing edges and the interior minimum stay open.
     let inner = ((cp - floor).powi(2) - e * e).sqrt();
-    let mut hi = ((cp - floor - e * pt.cos()) / pt.sin()).min(inner);
-    let feasible_lo = ((cp - floor - e * pl.cos()) / pl.sin()).max(-inner);
+    // Film at angle φ: h ≥ floor ⇔ d ≤ g(φ) for φ > 0 and d ≥ g(φ) for φ < 0, with
+    // g(φ) = (Cp − floor − e′ cos φ)/sin φ. g is monotone except for its extremum ±inner at
+    // cos φ = e′/(Cp − floor), which exists only for e′ > 0 (an interior film minimum).
+    let g = |phi: f64| (cp - floor - e * phi.cos()) / phi.sin();
+    let phi_s = if e > 0.0 { (e / (cp - floor)).acos() } else { f64::INFINITY };
+    let mut hi = if phi_s < pt { inner } else { g(pt) };
+    let feasible_lo = if phi_s < -pl { -inner } else { g(pl) };
     let mut d = rpiv * guess + e_t;
     let mut lo;
     if e > 0.0 {
         // Moment positive just above the zero-load boundary, negative near trailing contact.
         lo = (e * pl.tan()).max(feasible_lo);
         if !(d > lo && d < hi) {
-            d = if 0.0 > lo && 0.0 < hi {
-                0.0
-            } else {
-                0.5 * (lo + hi)
-            };
+            d = if 0.0 > lo && 0.0 < hi { 0.0 } else { 0.5 * (lo + hi) };
         }
     } else {
         // Moment negative just above the zero-load boundary d*: the pad carries load only if a
@@ -472,12 +424,15 @@ fn solve_tilt(
         let d_star = e * pt.tan();
         let bottom = d_star.max(feasible_lo);
         let mut positive = None;
-        if d > bottom && d < hi && film.solve(&state(d), omega)?.moment > 0.0 {
+        if branch == Bistable::Unloaded {
+            // the unloaded state, without looking for a loaded one
+        } else if d > bottom && d < hi && film.solve(&state(d), omega)?.moment > 0.0 {
             positive = Some(d);
         } else {
             const SCAN: usize = 16;
+            let top = hi;
             for k in 1..SCAN {
-                let dk = hi - (hi - bottom) * k as f64 / SCAN as f64;
+                let dk = top - (top - bottom) * k as f64 / SCAN as f64;
                 if film.solve(&state(dk), omega)?.moment > 0.0 {
                     positive = Some(dk);
                     break;
@@ -500,10 +455,7 @@ fn solve_tilt(
     }
     if !(lo < hi) {
         return Err(SolveError::FilmCollapse {
-            detail: format!(
-                "pad at {:.1} deg: no tilt keeps the film open",
-                pad.pivot_angle.to_degrees()
-            ),
+            detail: format!("pad at {:.1} deg: no tilt keeps the film open", pad.pivot_angle.to_degrees()),
         });
     }
     let mut col = [Vector4::zeros()];
@@ -519,34 +471,104 @@ fn solve_tilt(
         }
         film.stiffness_columns(&[2], &mut col);
         let dm_dd = -col[0][2] / rpiv;
-        let mut next = if l.loaded && dm_dd < 0.0 {
-            d - m / dm_dd
-        } else {
-            f64::NAN
-        };
+        let mut next = if l.loaded && dm_dd < 0.0 { d - m / dm_dd } else { f64::NAN };
         if !(next > lo && next < hi) {
             next = 0.5 * (lo + hi);
         }
         if (next - d).abs() <= 1e-12 * cp || hi - lo <= 1e-13 * cp {
             let l = film.solve(&state(next), omega)?;
+            // A collapsed bracket must hold a root: the remaining moment may not move the tilt by
+            // more than 1e-6 Cp at the local moment slope.
+            if l.loaded && dm_dd.is_finite() && l.moment.abs() > 1e-6 * cp * dm_dd.abs() {
+                return Err(SolveError::NoConvergence {
+                    what: format!(
+                        "pad tilt at {:.1} deg (moment changes sign without a root)",
+                        pad.pivot_angle.to_degrees()
+                    ),
+                    iterations: 0,
+                    residual: l.moment,
+                });
+            }
             return Ok(((next - e_t) / rpiv, l, !l.loaded));
         }
         d = next;
     }
-    Err(SolveError::NoConvergence {
-        what: "pad tilt".into(),
-        iterations: 200,
-        residual: f64::NAN,
-    })
+    Err(SolveError::NoConvergence { what: "pad tilt".into(), iterations: 200, residual: f64::NAN })
+}
+
+/// Joint Newton iteration on (δ, ξ) from a warm start, for a loaded pad on a flexible pivot:
+/// M = 0 and Fr = kpiv ξ with the 2×2 Jacobian of the pad film matrices. Returns `None` when
+/// it does not converge quickly or the pad is (or becomes) unloaded; the bracketed nested solve
+/// then takes over.
+fn flexible_newton(
+    film: &mut PadFilm,
+    x: f64,
+    y: f64,
+    omega: f64,
+    kp: f64,
+    guess: PadMotion,
+) -> Option<(PadMotion, PadLoads, bool)> {
+    let cp = film.clearance();
+    let rpiv = film.pivot_radius();
+    if !(guess.pivot >= 0.0) {
+        return None;
+    }
+    let (mut tilt, mut xi) = (guess.tilt, guess.pivot);
+    let mut cols = [Vector4::zeros(); 2];
+    let mut l = film.solve(&FilmState { x, y, tilt, pivot: xi, ..Default::default() }, omega).ok()?;
+    for _ in 0..30 {
+        if !l.loaded {
+            return None;
+        }
+        film.stiffness_columns(&[2, 3], &mut cols);
+        // Residual (M, Fr − kpiv ξ); Jacobian from K = −∂F/∂q.
+        let (r1, r2) = (l.moment, l.radial - kp * xi);
+        let (j11, j12, j21, j22) = (-cols[0][2], -cols[1][2], -cols[0][3], -cols[1][3] - kp);
+        let det = j11 * j22 - j12 * j21;
+        if !(det.is_finite() && det != 0.0) {
+            return None;
+        }
+        let mut dt = -(r1 * j22 - j12 * r2) / det;
+        let mut dxi = -(j11 * r2 - j21 * r1) / det;
+        let converged = rpiv * dt.abs() <= 1e-12 * cp && dxi.abs() <= 1e-11 * cp.max(xi.abs());
+        // Trust region of a tenth of the clearance; halve the step while the film would close.
+        let size = (rpiv * dt.abs()).max(dxi.abs()) / (0.1 * cp);
+        if size > 1.0 {
+            dt /= size;
+            dxi /= size;
+        }
+        let mut accepted = None;
+        for _ in 0..10 {
+            let st = FilmState { x, y, tilt: tilt + dt, pivot: xi + dxi, ..Default::default() };
+            if let Ok(next) = film.solve(&st, omega) {
+                accepted = Some(next);
+                break;
+            }
+            dt *= 0.5;
+            dxi *= 0.5;
+        }
+        l = accepted?;
+        tilt += dt;
+        xi += dxi;
+        if converged {
+            return l.loaded.then_some((PadMotion { tilt, pivot: xi, ..Default::default() }, l, false));
+        }
+    }
+    None
 }
 
 /// Pad on a flexible pivot: Fr(ξ) = kpiv ξ with the tilt re-solved at every ξ.
+///
+/// g(ξ) = Fr(ξ) − kpiv ξ falls with ξ (the pivot gives way, the film opens). A trial ξ at which
+/// the pad cannot balance its moment with an open film counts as g > 0: the pivot must deflect
+/// further.
 fn solve_flexible(
     film: &mut PadFilm,
     x: f64,
     y: f64,
     omega: f64,
     kp: f64,
+    branch: Bistable,
     guess: PadMotion,
 ) -> Result<(PadMotion, PadLoads, bool), SolveError> {
     let pad = *film.pad();
@@ -554,67 +576,63 @@ fn solve_flexible(
     let (e_r, _) = pivot_frame(film, x, y);
     // The film at the pivot must stay open: e′ = Cp m + e_r − ξ < Cp.
     let xi_open = (cp * pad.preload + e_r - cp * (1.0 - 2e-4)).max(0.0);
-    let mut lo = xi_open;
-    let (mut tilt, l_lo, u_lo) = solve_tilt(film, x, y, lo, omega, guess.tilt)?;
-    let g_lo = l_lo.radial - kp * lo;
-    if g_lo <= 0.0 || u_lo {
-        return Ok((
-            PadMotion {
-                tilt,
-                pivot: lo,
-                ..Default::default()
-            },
-            l_lo,
-            u_lo,
-        ));
-    }
-    let mut hi = lo + l_lo.radial / kp;
-    let mut xi = if guess.pivot > lo && guess.pivot < hi {
+    let (mut lo, mut hi) = (xi_open, f64::INFINITY);
+    let mut xi = if guess.pivot > xi_open {
         guess.pivot
+    } else if xi_open > 0.0 {
+        xi_open + 0.05 * cp
     } else {
-        hi
+        0.0
     };
+    let mut tilt = guess.tilt;
     let mut cols = [Vector4::zeros(); 2];
+    // Step of the upward search while no upper bracket is known; doubles at each failure.
+    let mut march = 0.05 * cp;
     for _ in 0..200 {
-        let (t, l, u) = solve_tilt(film, x, y, xi, omega, tilt)?;
-        tilt = t;
-        let g = l.radial - kp * xi;
-        if g > 0.0 {
-            lo = xi;
-        } else if g < 0.0 {
-            hi = xi;
+        let mut next;
+        match solve_tilt(film, x, y, xi, omega, branch, tilt) {
+            Ok((t, l, unloaded)) => {
+                tilt = t;
+                let g = l.radial - kp * xi;
+                if unloaded && xi == 0.0 {
+                    return Ok((PadMotion { tilt, ..Default::default() }, l, true));
+                }
+                if g > 0.0 {
+                    lo = xi;
+                    // Fr only falls with ξ, so ξ + g/kpiv over-deflects: an upper bracket.
+                    hi = hi.min(xi + g / kp);
+                } else if g < 0.0 {
+                    hi = xi;
+                } else {
+                    return Ok((PadMotion { tilt, pivot: xi, ..Default::default() }, l, unloaded));
+                }
+                film.stiffness_columns(&[2, 3], &mut cols);
+                // dFr/dξ with the tilt re-solved: −K_ξξ + K_ξδ K_δξ / K_δδ.
+                let (k22, k23, k32, k33) = (cols[0][2], cols[1][2], cols[0][3], cols[1][3]);
+                let dfr = if k22 != 0.0 { -k33 + k32 * k23 / k22 } else { -k33 };
+                next = xi - g / (dfr - kp);
+            }
+            Err(err @ (SolveError::FilmCollapse { .. } | SolveError::NoConvergence { .. })) => {
+                // Only a pinched pad (journal pressing in, e′ > 0) is helped by a larger deflection;
+                // a pad the journal has left cannot be, and the caller must step back instead.
+                if cp * pad.preload + e_r - xi <= 0.0 {
+                    return Err(err);
+                }
+                lo = xi;
+                next = if hi.is_finite() { 0.5 * (lo + hi) } else { xi + march };
+                march *= 2.0;
+            }
+            Err(e) => return Err(e),
         }
-        film.stiffness_columns(&[2, 3], &mut cols);
-        // dFr/dξ with the tilt re-solved: −K_ξξ + K_ξδ K_δξ / K_δδ.
-        let (k22, k23, k32, k33) = (cols[0][2], cols[1][2], cols[0][3], cols[1][3]);
-        let dfr = if k22 != 0.0 {
-            -k33 + k32 * k23 / k22
-        } else {
-            -k33
-        };
-        let dg = dfr - kp;
-        let mut next = xi - g / dg;
         if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
+            next = if hi.is_finite() { 0.5 * (lo + hi) } else { lo + march };
         }
-        if (next - xi).abs() <= 1e-12 * cp || hi - lo <= 1e-13 * cp || g == 0.0 {
-            let (t, l, u) = solve_tilt(film, x, y, next, omega, tilt)?;
-            return Ok((
-                PadMotion {
-                    tilt: t,
-                    pivot: next,
-                    ..Default::default()
-                },
-                l,
-                u,
-            ));
+        let tol = 1e-11 * cp.max(xi.abs());
+        if hi.is_finite() && ((next - xi).abs() <= tol || hi - lo <= 0.1 * tol) {
+            let (t, l, u) = solve_tilt(film, x, y, next, omega, branch, tilt)?;
+            return Ok((PadMotion { tilt: t, pivot: next, ..Default::default() }, l, u));
         }
-        let _ = u;
         xi = next;
     }
-    Err(SolveError::NoConvergence {
-        what: "pivot deflection".into(),
-        iterations: 200,
-        residual: f64::NAN,
-    })
+    Err(SolveError::NoConvergence { what: "pivot deflection".into(), iterations: 200, residual: f64::NAN })
 }

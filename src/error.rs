@@ -14,26 +14,14 @@ pub struct InputError {
 }
 
 impl InputError {
-    pub fn new(
-        field: impl Into<String>,
-        value: impl fmt::Display,
-        allowed: impl Into<String>,
-    ) -> Self {
-        Self {
-            field: field.into(),
-            value: value.to_string(),
-            allowed: allowed.into(),
-        }
+    pub fn new(field: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
+        Self { field: field.into(), value: value.to_string(), allowed: allowed.into() }
     }
 }
 
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "invalid `{}` = {}: allowed {}",
-            self.field, self.value, self.allowed
-        )
+        write!(f, "invalid `{}` = {}: allowed {}", self.field, self.value, self.allowed)
     }
 }
 
@@ -45,11 +33,7 @@ pub enum SolveError {
     /// The film cannot carry the load: the journal would touch a pad.
     FilmCollapse { detail: String },
     /// An iteration did not converge within its budget.
-    NoConvergence {
-        what: String,
-        iterations: usize,
-        residual: f64,
-    },
+    NoConvergence { what: String, iterations: usize, residual: f64 },
     /// The operating point itself is outside what the model can do (e.g. zero speed for statics).
     Invalid(InputError),
 }
@@ -58,15 +42,8 @@ impl fmt::Display for SolveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SolveError::FilmCollapse { detail } => write!(f, "film collapse: {detail}"),
-            SolveError::NoConvergence {
-                what,
-                iterations,
-                residual,
-            } => {
-                write!(
-                    f,
-                    "{what} did not converge in {iterations} iterations (residual {residual:.3e})"
-                )
+            SolveError::NoConvergence { what, iterations, residual } => {
+                write!(f, "{what} did not converge in {iterations} iterations (residual {residual:.3e})")
             }
             SolveError::Invalid(e) => e.fmt(f),
         }
@@ -83,11 +60,7 @@ impl From<InputError> for SolveError {
 
 /// Check that `value` is finite and strictly positive.
 pub fn positive(field: &str, value: f64) -> Result<f64, InputError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(InputError::new(field, value, "a finite number > 0"))
-    }
+    if value.is_finite() && value > 0.0 { Ok(value) } else { Err(InputError::new(field, value, "a finite number > 0")) }
 }
 
 /// Check that `value` is finite and not negative.
@@ -101,9 +74,5 @@ pub fn non_negative(field: &str, value: f64) -> Result<f64, InputError> {
 
 /// Check that `value` is finite.
 pub fn finite(field: &str, value: f64) -> Result<f64, InputError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(InputError::new(field, value, "a finite number"))
-    }
+    if value.is_finite() { Ok(value) } else { Err(InputError::new(field, value, "a finite number")) }
 }

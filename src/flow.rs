@@ -35,12 +35,7 @@ pub struct FlowFactors {
     pub dgz_dh: f64,
 }
 
-const LAMINAR: FlowFactors = FlowFactors {
-    gs: 1.0,
-    gz: 1.0,
-    dgs_dh: 0.0,
-    dgz_dh: 0.0,
-};
+const LAMINAR: FlowFactors = FlowFactors { gs: 1.0, gz: 1.0, dgs_dh: 0.0, dgz_dh: 0.0 };
 
 impl FlowModel {
     /// Flow factors at film thickness `h` [m] and spin speed `omega` [rad/s].
@@ -48,20 +43,14 @@ impl FlowModel {
     pub fn factors(&self, h: f64, omega: f64) -> FlowFactors {
         match *self {
             FlowModel::Laminar => LAMINAR,
-            FlowModel::Turbulent {
-                re_per_omega_h,
-                transition,
-            } => {
+            FlowModel::Turbulent { re_per_omega_h, transition } => {
                 let re = re_per_omega_h * omega.abs() * h;
                 if re <= transition {
                     return LAMINAR;
                 }
                 let t = ((re - transition) / (0.5 * transition)).min(1.0);
                 let (s, ds_dre) = if t < 1.0 {
-                    (
-                        t * t * (3.0 - 2.0 * t),
-                        6.0 * t * (1.0 - t) / (0.5 * transition),
-                    )
+                    (t * t * (3.0 - 2.0 * t), 6.0 * t * (1.0 - t) / (0.5 * transition))
                 } else {
                     (1.0, 0.0)
                 };
@@ -90,10 +79,7 @@ mod tests {
 
     #[test]
     fn derivatives_match_finite_differences_across_the_blend() {
-        let model = FlowModel::Turbulent {
-            re_per_omega_h: 860.0 * 0.0508 / 0.0041,
-            transition: 900.0,
-        };
+        let model = FlowModel::Turbulent { re_per_omega_h: 860.0 * 0.0508 / 0.0041, transition: 900.0 };
         let omega = 1675.0;
         for &h in &[80e-6, 112e-6, 140e-6, 200e-6] {
             let f = model.factors(h, omega);
@@ -102,26 +88,15 @@ mod tests {
             let fm = model.factors(h - dh, omega);
             let ds = (fp.gs - fm.gs) / (2.0 * dh);
             let dz = (fp.gz - fm.gz) / (2.0 * dh);
-            assert!(
-                (ds - f.dgs_dh).abs() <= 1e-5 * ds.abs().max(1.0),
-                "h={h}: {ds} vs {}",
-                f.dgs_dh
-            );
-            assert!(
-                (dz - f.dgz_dh).abs() <= 1e-5 * dz.abs().max(1.0),
-                "h={h}: {dz} vs {}",
-                f.dgz_dh
-            );
+            assert!((ds - f.dgs_dh).abs() <= 1e-5 * ds.abs().max(1.0), "h={h}: {ds} vs {}", f.dgs_dh);
+            assert!((dz - f.dgz_dh).abs() <= 1e-5 * dz.abs().max(1.0), "h={h}: {dz} vs {}", f.dgz_dh);
             assert!(f.gs < 1.0 && f.gz < 1.0 && f.gz > f.gs);
         }
     }
 
     #[test]
     fn laminar_below_transition() {
-        let model = FlowModel::Turbulent {
-            re_per_omega_h: 1.0,
-            transition: 1000.0,
-        };
+        let model = FlowModel::Turbulent { re_per_omega_h: 1.0, transition: 1000.0 };
         assert_eq!(model.factors(1.0, 999.0), LAMINAR);
     }
 }

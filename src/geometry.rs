@@ -33,10 +33,7 @@ pub struct Grid {
 
 impl Default for Grid {
     fn default() -> Self {
-        Grid {
-            circumferential: 40,
-            axial: 20,
-        }
+        Grid { circumferential: 40, axial: 20 }
     }
 }
 
@@ -109,10 +106,9 @@ impl Bearing {
     pub fn flow_model(&self) -> FlowModel {
         match self.transition_reynolds {
             None => FlowModel::Laminar,
-            Some(re_t) => FlowModel::Turbulent {
-                re_per_omega_h: self.density * self.radius / self.viscosity,
-                transition: re_t,
-            },
+            Some(re_t) => {
+                FlowModel::Turbulent { re_per_omega_h: self.density * self.radius / self.viscosity, transition: re_t }
+            }
         }
     }
 
@@ -124,13 +120,7 @@ impl Bearing {
     /// Sommerfeld number S = μ N L D (R/Cp)² / W, N in rev/s (Cp-based, as every output).
     pub fn sommerfeld(&self, omega: f64, load: f64) -> f64 {
         let n = omega / (2.0 * std::f64::consts::PI);
-        self.viscosity
-            * n
-            * self.length
-            * 2.0
-            * self.radius
-            * (self.radius / self.clearance).powi(2)
-            / load
+        self.viscosity * n * self.length * 2.0 * self.radius * (self.radius / self.clearance).powi(2) / load
     }
 
     /// The load that gives Sommerfeld number `s` at spin speed `omega`.

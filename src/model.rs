@@ -33,10 +33,7 @@ pub struct BearingLoads {
 impl BearingLoads {
     /// Smallest film thickness over all pads [m].
     pub fn min_film(&self) -> f64 {
-        self.pads
-            .iter()
-            .map(|p| p.min_film)
-            .fold(f64::INFINITY, f64::min)
+        self.pads.iter().map(|p| p.min_film).fold(f64::INFINITY, f64::min)
     }
     /// Largest pressure over all pads [Pa].
     pub fn max_pressure(&self) -> f64 {
@@ -53,9 +50,7 @@ pub struct BearingModel {
 
 impl BearingModel {
     pub fn new(bearing: Bearing) -> Self {
-        let films = (0..bearing.pads.len())
-            .map(|i| PadFilm::new(&bearing, i))
-            .collect();
+        let films = (0..bearing.pads.len()).map(|i| PadFilm::new(&bearing, i)).collect();
         BearingModel { bearing, films }
     }
 
@@ -74,17 +69,8 @@ impl BearingModel {
     }
 
     /// Solve every pad's film for the given journal and pad motion at spin speed `omega`.
-    pub fn evaluate(
-        &mut self,
-        journal: &Journal,
-        pads: &[PadMotion],
-        omega: f64,
-    ) -> Result<BearingLoads, SolveError> {
-        let mut out = BearingLoads {
-            fx: 0.0,
-            fy: 0.0,
-            pads: Vec::with_capacity(pads.len()),
-        };
+    pub fn evaluate(&mut self, journal: &Journal, pads: &[PadMotion], omega: f64) -> Result<BearingLoads, SolveError> {
+        let mut out = BearingLoads { fx: 0.0, fy: 0.0, pads: Vec::with_capacity(pads.len()) };
         self.evaluate_into(journal, pads, omega, &mut out)?;
         Ok(out)
     }

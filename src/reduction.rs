@@ -71,10 +71,7 @@ pub fn condense(z: &Matrix4<C64>, p: &[usize]) -> Matrix2<C64> {
         [a, b] => {
             let det = z[(a, a)] * z[(b, b)] - z[(a, b)] * z[(b, a)];
             // Z_pp⁻¹ = [[z_bb, −z_ab], [−z_ba, z_aa]] / det
-            let inv = [
-                [z[(b, b)] / det, -z[(a, b)] / det],
-                [-z[(b, a)] / det, z[(a, a)] / det],
-            ];
+            let inv = [[z[(b, b)] / det, -z[(a, b)] / det], [-z[(b, a)] / det, z[(a, a)] / det]];
             let idx = [a, b];
             Matrix2::from_fn(|r, c| {
                 let mut s = zjj[(r, c)];
@@ -92,8 +89,7 @@ pub fn condense(z: &Matrix4<C64>, p: &[usize]) -> Matrix2<C64> {
 
 /// Bearing impedance (2×2, bearing frame) at whirl frequency `omega` [rad/s].
 pub fn reduce_at(pads: &[PadDynamics], omega: f64) -> Matrix2<C64> {
-    pads.iter()
-        .fold(Matrix2::zeros(), |acc, p| acc + p.condensed(omega))
+    pads.iter().fold(Matrix2::zeros(), |acc, p| acc + p.condensed(omega))
 }
 
 /// Two impedances in series (film and pivot): 1/Z = 1/Z₁ + 1/Z₂.
@@ -166,18 +162,8 @@ mod tests {
     #[test]
     fn two_dof_condensation_is_the_schur_complement() {
         let p = pad(
-            [
-                [3.0, 0.5, 1.2, 0.0],
-                [0.4, 2.0, 0.3, 0.0],
-                [0.9, 0.2, 4.0, 0.0],
-                [0.0; 4],
-            ],
-            [
-                [1.0, 0.1, 0.7, 0.0],
-                [0.1, 0.8, 0.2, 0.0],
-                [0.6, 0.3, 1.5, 0.0],
-                [0.0; 4],
-            ],
+            [[3.0, 0.5, 1.2, 0.0], [0.4, 2.0, 0.3, 0.0], [0.9, 0.2, 4.0, 0.0], [0.0; 4]],
+            [[1.0, 0.1, 0.7, 0.0], [0.1, 0.8, 0.2, 0.0], [0.6, 0.3, 1.5, 0.0], [0.0; 4]],
         );
         let w = 0.7;
         let z = p.impedance(w);

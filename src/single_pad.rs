@@ -38,28 +38,12 @@ impl TwoDofPad {
         };
         let (kxx, kxt, ktx, ktt) = proj(&c.stiffness);
         let (bxx, bxt, btx, btt) = proj(&c.damping);
-        TwoDofPad {
-            kxx,
-            kxt,
-            ktx,
-            ktt,
-            bxx,
-            bxt,
-            btx,
-            btt,
-            inertia,
-        }
+        TwoDofPad { kxx, kxt, ktx, ktt, bxx, bxt, btx, btt, inertia }
     }
 
     /// The same pad with the journal–tilt coupling removed.
     pub fn uncoupled(&self) -> Self {
-        TwoDofPad {
-            kxt: 0.0,
-            ktx: 0.0,
-            bxt: 0.0,
-            btx: 0.0,
-            ..*self
-        }
+        TwoDofPad { kxt: 0.0, ktx: 0.0, bxt: 0.0, btx: 0.0, ..*self }
     }
 
     /// Effective stiffness and damping (K_eff, B_eff) at whirl frequency ω [rad/s].
@@ -69,10 +53,7 @@ impl TwoDofPad {
         let ni = self.kxt * self.btx + self.bxt * self.ktx;
         let dr = self.ktt - w2 * self.inertia;
         let den = dr * dr + w2 * self.btt * self.btt;
-        (
-            self.kxx - (nr * dr + w2 * ni * self.btt) / den,
-            self.bxx - (ni * dr - nr * self.btt) / den,
-        )
+        (self.kxx - (nr * dr + w2 * ni * self.btt) / den, self.bxx - (ni * dr - nr * self.btt) / den)
     }
 
     /// Effective coefficients of the film in series with a pivot of stiffness `kpiv` (impedances

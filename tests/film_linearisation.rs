@@ -40,21 +40,16 @@ fn perturbed(s: &FilmState, dof: usize, velocity: bool, h: f64) -> FilmState {
 
 /// Compare K and B with central differences; returns the largest error relative to the
 /// largest entry of the matrix.
-fn check(
-    bearing: tiltpad::Bearing,
-    state: FilmState,
-    omega: f64,
-    expect_cavitation: Option<bool>,
-) -> f64 {
+/// `cavitated`: the range of cavitated half-pad nodes the case must have (it selects the path:
+/// none = modal, up to 48 = capacitance correction, more = banded active set).
+fn check(bearing: tiltpad::Bearing, state: FilmState, omega: f64, cavitated: std::ops::RangeInclusive<usize>) -> f64 {
     let mut film = PadFilm::new(&bearing, 0);
     let base = film.solve(&state, omega).unwrap();
-    if let Some(c) = expect_cavitation {
-        assert_eq!(
-            film.last_lcp_steps > 0,
-            c,
-            "solution path differs from the one this case must exercise"
-        );
-    }
+    assert!(
+        cavitated.contains(&film.cavitated_nodes()),
+        "{} cavitated nodes: not the path this case must exercise",
+        film.cavitated_nodes()
+    );
     assert!(base.loaded);
     let c = film.coefficients();
     let cp = 112e-6;
@@ -81,74 +76,46 @@ fn check(
 fn loaded_state() -> FilmState {
     // Journal pushed towards the pad at 36 deg, pad tilted near its equilibrium, some motion.
     let (s, c) = 36f64.to_radians().sin_cos();
-    FilmState {
-        x: 50e-6 * c,
-        y: 50e-6 * s,
-        tilt: 1.0e-3,
-        vx: 1e-3,
-        vy: -2e-3,
-        tilt_rate: 0.01,
-        ..Default::default()
-    }
+    FilmState { x: 50e-6 * c, y: 50e-6 * s, tilt: 1.0e-3, vx: 1e-3, vy: -2e-3, tilt_rate: 0.01, ..Default::default() }
 }
 
 #[test]
 fn full_film_coefficients_match_finite_differences() {
-    let err = check(
-        pad_bearing("none", "laminar", 0.27),
-        loaded_state(),
-        733.0,
-        None,
-    );
+    let err = check(pad_bearing("none", "laminar", 0.27), loaded_state(), 733.0, 0..=0);
     assert!(err < 1e-6, "relative error {err:.2e}");
 }
 
 #[test]
-fn swift_stieber_coefficients_match_finite_differences() {
+fn swift_stieber_coefficients_match_finite_differences_large_cavitation() {
     // Preloaded pad with the journal moving away: converging–diverging film, cavitated outlet.
     let (s, c) = 36f64.to_radians().sin_cos();
-    let state = FilmState {
-        x: -10e-6 * c,
-        y: -10e-6 * s,
-        tilt: -0.2e-3,
-        ..Default::default()
-    };
-    let err = check(
-        pad_bearing("reynolds", "laminar", 0.5),
-        state,
-        733.0,
-        Some(true),
-    );
+    let state = FilmState { x: -10e-6 * c, y: -10e-6 * s, tilt: -0.2e-3, ..Default::default() };
+    let err = check(pad_bearing("reynolds", "laminar", 0.5), state, 733.0, 49..=usize::MAX);
+    assert!(err < 1e-5, "relative error {err:.2e}");
+}
+
+#[test]
+fn swift_stieber_coefficients_match_finite_differences_few_cavitated_nodes() {
+    // Heavily loaded pad, barely tilted: the film diverges just behind the leading edge and a few
+    // nodes there cavitate.
+    let (s, c) = 36f64.to_radians().sin_cos();
+    let state = FilmState { x: 60e-6 * c, y: 60e-6 * s, tilt: 0.25e-3, ..Default::default() };
+    let err = check(pad_bearing("reynolds", "laminar", 0.27), state, 733.0, 1..=48);
     assert!(err < 1e-5, "relative error {err:.2e}");
 }
 
 #[test]
 fn gumbel_coefficients_match_finite_differences() {
     let (s, c) = 36f64.to_radians().sin_cos();
-    let state = FilmState {
-        x: -10e-6 * c,
-        y: -10e-6 * s,
-        tilt: -0.2e-3,
-        ..Default::default()
-    };
-    let err = check(
-        pad_bearing("gumbel", "laminar", 0.5),
-        state,
-        733.0,
-        Some(false),
-    );
+    let state = FilmState { x: -10e-6 * c, y: -10e-6 * s, tilt: -0.2e-3, ..Default::default() };
+    let err = check(pad_bearing("gumbel", "laminar", 0.5), state, 733.0, 1..=usize::MAX);
     assert!(err < 1e-5, "relative error {err:.2e}");
 }
 
 #[test]
 fn turbulent_coefficients_match_finite_differences() {
     // 16 000 rpm, Re ≈ 2000: flow factors vary with h and must be linearised too.
-    let err = check(
-        pad_bearing("reynolds", "auto", 0.27),
-        loaded_state(),
-        1675.5,
-        None,
-    );
+    let err = check(pad_bearing("reynolds", "auto", 0.27), loaded_state(), 1675.5, 0..=usize::MAX);
     assert!(err < 1e-5, "relative error {err:.2e}");
 }
 
@@ -167,11 +134,9 @@ fn active_set_and_modal_paths_agree_when_nothing_cavitates() {
     away.vx = -3.0;
     away.vy = -2.0;
     film.solve(&away, 733.0).unwrap();
-    assert!(film.last_lcp_steps > 0);
+    assert!(film.cavitated_nodes() > 0);
     let again = film.solve(&loaded_state(), 733.0).unwrap();
-    assert!(
-        common::rel(again.fx, modal.fx) < 1e-12 && common::rel(again.moment, modal.moment) < 1e-9
-    );
+    assert!(common::rel(again.fx, modal.fx) < 1e-12 && common::rel(again.moment, modal.moment) < 1e-9);
     // And the active-set solver itself on a non-cavitating case reproduces the modal field.
     assert!(modal.max_pressure > 0.0 && field_modal.iter().all(|&p| p >= 0.0));
 }
@@ -189,11 +154,7 @@ fn zero_speed_pure_squeeze_is_symmetric_and_opposes_the_motion() {
     );
     let mut film = PadFilm::new(&b, 0);
     let (s, c) = 36f64.to_radians().sin_cos();
-    let st = FilmState {
-        vx: 1e-3 * c,
-        vy: 1e-3 * s,
-        ..Default::default()
-    };
+    let st = FilmState { vx: 1e-3 * c, vy: 1e-3 * s, ..Default::default() };
     let l = film.solve(&st, 0.0).unwrap();
     let along = l.fx * c + l.fy * s;
     let across = -l.fx * s + l.fy * c;

@@ -27,15 +27,7 @@ fn full_arc(l_over_d: f64, cavitation: &str, nt: usize, nz: usize) -> Bearing {
 /// load frame (X along the load): (S, Φ [deg], [Kxx, Kxy, Kyx, Kyy, Bxx, Bxy, Byx, Byy]).
 fn imposed(b: &Bearing, eps: f64) -> (f64, f64, [f64; 8]) {
     let mut film = PadFilm::new(b, 0);
-    let l = film
-        .solve(
-            &FilmState {
-                x: eps * b.clearance,
-                ..Default::default()
-            },
-            OMEGA,
-        )
-        .unwrap();
+    let l = film.solve(&FilmState { x: eps * b.clearance, ..Default::default() }, OMEGA).unwrap();
     let c = film.coefficients();
     let (wx, wy) = (-l.fx, -l.fy);
     let w = wx.hypot(wy);
@@ -50,16 +42,7 @@ fn imposed(b: &Bearing, eps: f64) -> (f64, f64, [f64; 8]) {
     (
         b.sommerfeld(OMEGA, w),
         -load_angle.to_degrees(),
-        [
-            k(ex, ex),
-            k(ex, ey),
-            k(ey, ex),
-            k(ey, ey),
-            d(ex, ex),
-            d(ex, ey),
-            d(ey, ex),
-            d(ey, ey),
-        ],
+        [k(ex, ex), k(ex, ey), k(ey, ex), k(ey, ey), d(ex, ex), d(ex, ey), d(ey, ex), d(ey, ey)],
     )
 }
 
@@ -67,21 +50,11 @@ fn imposed(b: &Bearing, eps: f64) -> (f64, f64, [f64; 8]) {
 fn short_bearing_limit_is_ocvirk() {
     // ε, S(L/D)², Φ, Kxx, Kxy, Kyx, Kyy, Bxx, Bxy=Byx, Byy (reference table 1)
     let table = [
-        [
-            0.1, 0.98998, 82.708, 1.328, 10.381, -9.758, 2.531, 20.487, 2.532, 19.790,
-        ],
-        [
-            0.3, 0.27218, 68.178, 1.795, 4.482, -2.625, 2.413, 8.153, 2.427, 6.061,
-        ],
-        [
-            0.5, 0.10605, 53.680, 2.923, 3.977, -0.858, 2.210, 6.615, 2.245, 3.054,
-        ],
-        [
-            0.7, 0.03296, 38.704, 5.659, 4.535, 0.173, 1.970, 7.099, 2.027, 1.624,
-        ],
-        [
-            0.9, 0.00331, 20.826, 19.095, 7.264, 1.421, 1.730, 10.998, 1.806, 0.687,
-        ],
+        [0.1, 0.98998, 82.708, 1.328, 10.381, -9.758, 2.531, 20.487, 2.532, 19.790],
+        [0.3, 0.27218, 68.178, 1.795, 4.482, -2.625, 2.413, 8.153, 2.427, 6.061],
+        [0.5, 0.10605, 53.680, 2.923, 3.977, -0.858, 2.210, 6.615, 2.245, 3.054],
+        [0.7, 0.03296, 38.704, 5.659, 4.535, 0.173, 1.970, 7.099, 2.027, 1.624],
+        [0.9, 0.00331, 20.826, 19.095, 7.264, 1.421, 1.730, 10.998, 1.806, 0.687],
     ];
     // The load error must fall as L/D → 0 (Ocvirk is the limit), and at the shortest bearing
     // statics and coefficients must agree. Coefficient errors are relative to the largest
@@ -94,38 +67,15 @@ fn short_bearing_limit_is_ocvirk() {
         for (row, r) in table.iter().enumerate() {
             let (s, phi, k) = imposed(&b, r[0]);
             let s_err = common::rel(s * ld * ld, r[1]);
-            assert!(
-                s_err < previous[row],
-                "eps {}: load error {s_err:.4} at L/D {ld} did not fall",
-                r[0]
-            );
+            assert!(s_err < previous[row], "eps {}: load error {s_err:.4} at L/D {ld} did not fall", r[0]);
             previous[row] = s_err;
             if ld == 0.025 {
                 let refk = [r[3], r[4], r[5], r[6], r[7], r[8], r[8], r[9]];
                 let scale = refk.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-                let coef_err = k
-                    .iter()
-                    .zip(&refk)
-                    .map(|(a, b)| (a - b).abs() / scale)
-                    .fold(0.0, f64::max);
-                assert!(
-                    s_err < 0.01,
-                    "eps {}: S(L/D)^2 = {:.5} vs {}",
-                    r[0],
-                    s * ld * ld,
-                    r[1]
-                );
-                assert!(
-                    (phi - r[2]).abs() < 0.5,
-                    "eps {}: attitude {phi:.3} vs {}",
-                    r[0],
-                    r[2]
-                );
-                assert!(
-                    coef_err < 0.02,
-                    "eps {}: coefficients {k:?} vs {refk:?}",
-                    r[0]
-                );
+                let coef_err = k.iter().zip(&refk).map(|(a, b)| (a - b).abs() / scale).fold(0.0, f64::max);
+                assert!(s_err < 0.01, "eps {}: S(L/D)^2 = {:.5} vs {}", r[0], s * ld * ld, r[1]);
+                assert!((phi - r[2]).abs() < 0.5, "eps {}: attitude {phi:.3} vs {}", r[0], r[2]);
+                assert!(coef_err < 0.02, "eps {}: coefficients {k:?} vs {refk:?}", r[0]);
             }
         }
     }
@@ -142,11 +92,7 @@ fn long(cavitation: &str, eps: f64) -> (f64, f64, [f64; 8]) {
         .map(|&(ld, nz)| imposed(&full_arc(ld, cavitation, 360, nz), eps))
         .collect();
     let k = std::array::from_fn(|i| extrapolate(runs[0].2[i], runs[1].2[i], runs[2].2[i]));
-    (
-        extrapolate(runs[0].0, runs[1].0, runs[2].0),
-        extrapolate(runs[0].1, runs[1].1, runs[2].1),
-        k,
-    )
+    (extrapolate(runs[0].0, runs[1].0, runs[2].0), extrapolate(runs[0].1, runs[1].1, runs[2].1), k)
 }
 
 #[test]
@@ -160,14 +106,8 @@ fn long_bearing_limit_is_half_sommerfeld() {
     ];
     for &(eps, s_ref, phi_ref) in &table {
         let (s, phi, _) = long("gumbel", eps);
-        assert!(
-            common::rel(s, s_ref) < 0.005,
-            "eps {eps}: S {s:.5} vs {s_ref}"
-        );
-        assert!(
-            (phi - phi_ref).abs() < 0.1,
-            "eps {eps}: attitude {phi:.3} vs {phi_ref}"
-        );
+        assert!(common::rel(s, s_ref) < 0.005, "eps {eps}: S {s:.5} vs {s_ref}");
+        assert!((phi - phi_ref).abs() < 0.1, "eps {eps}: attitude {phi:.3} vs {phi_ref}");
     }
 }
 
@@ -198,48 +138,18 @@ fn check_lund(preload: f64, rows: &[[f64; 11]]) {
         ));
         let w = b.load_for_sommerfeld(OMEGA, r[1]);
         let mut model = BearingModel::new(b.clone());
-        let eq = equilibrium::equilibrium(
-            &mut model,
-            &OperatingPoint {
-                omega: OMEGA,
-                load: [w, 0.0],
-            },
-        )
-        .unwrap();
+        let eq = equilibrium::equilibrium(&mut model, &OperatingPoint { omega: OMEGA, load: [w, 0.0] }).unwrap();
         let c = eq.coefficients(&model, &[1.0])[0];
         let k = c.stiffness_dimensionless(b.clearance, w);
         let d = c.damping_dimensionless(b.clearance, w, OMEGA);
-        let ours = [
-            k[(0, 0)],
-            k[(0, 1)],
-            k[(1, 0)],
-            k[(1, 1)],
-            d[(0, 0)],
-            d[(0, 1)],
-            d[(1, 0)],
-            d[(1, 1)],
-        ];
+        let ours = [k[(0, 0)], k[(0, 1)], k[(1, 0)], k[(1, 1)], d[(0, 0)], d[(0, 1)], d[(1, 0)], d[(1, 1)]];
         let reference = [r[4], r[5], r[6], r[7], r[8], r[9], r[9], r[10]];
         let eps = eq.eccentricity_ratio(b.clearance);
-        assert!(
-            (eps - r[2]).abs() <= 0.01,
-            "L/D {} S {}: eps {eps:.3} vs {}",
-            r[0],
-            r[1],
-            r[2]
-        );
-        assert!(
-            (eq.attitude_angle().to_degrees() - r[3]).abs() <= 1.0,
-            "attitude"
-        );
+        assert!((eps - r[2]).abs() <= 0.01, "L/D {} S {}: eps {eps:.3} vs {}", r[0], r[1], r[2]);
+        assert!((eq.attitude_angle().to_degrees() - r[3]).abs() <= 1.0, "attitude");
         for (a, e) in ours.iter().zip(&reference) {
             // A few percent, plus the table's rounding for the small cross terms.
-            assert!(
-                (a - e).abs() <= 0.04 * e.abs() + 0.02,
-                "L/D {} S {}: {ours:.3?} vs {reference:?}",
-                r[0],
-                r[1]
-            );
+            assert!((a - e).abs() <= 0.04 * e.abs() + 0.02, "L/D {} S {}: {ours:.3?} vs {reference:?}", r[0], r[1]);
         }
     }
 }
@@ -249,24 +159,12 @@ fn two_axial_groove_bearing_matches_lund_and_thomsen() {
     check_lund(
         0.0,
         &[
-            [
-                0.5, 1.656, 0.244, 65.85, 1.69, 5.06, -2.20, 1.95, 9.93, 2.15, 4.80,
-            ],
-            [
-                0.5, 0.580, 0.477, 51.01, 2.67, 3.70, -0.78, 1.75, 6.96, 1.94, 2.40,
-            ],
-            [
-                0.5, 0.244, 0.655, 40.25, 4.21, 3.74, -0.13, 1.64, 6.87, 1.82, 1.54,
-            ],
-            [
-                1.0, 0.991, 0.150, 70.58, 1.56, 7.29, -2.16, 1.52, 14.66, 1.58, 4.49,
-            ],
-            [
-                1.0, 0.235, 0.460, 49.27, 2.19, 3.57, -0.80, 1.55, 7.36, 1.89, 2.19,
-            ],
-            [
-                1.0, 0.108, 0.650, 39.72, 3.45, 3.34, -0.23, 1.44, 6.89, 1.72, 1.43,
-            ],
+            [0.5, 1.656, 0.244, 65.85, 1.69, 5.06, -2.20, 1.95, 9.93, 2.15, 4.80],
+            [0.5, 0.580, 0.477, 51.01, 2.67, 3.70, -0.78, 1.75, 6.96, 1.94, 2.40],
+            [0.5, 0.244, 0.655, 40.25, 4.21, 3.74, -0.13, 1.64, 6.87, 1.82, 1.54],
+            [1.0, 0.991, 0.150, 70.58, 1.56, 7.29, -2.16, 1.52, 14.66, 1.58, 4.49],
+            [1.0, 0.235, 0.460, 49.27, 2.19, 3.57, -0.80, 1.55, 7.36, 1.89, 2.19],
+            [1.0, 0.108, 0.650, 39.72, 3.45, 3.34, -0.23, 1.44, 6.89, 1.72, 1.43],
         ],
     );
 }
@@ -276,12 +174,8 @@ fn elliptical_bearing_matches_lund_and_thomsen() {
     check_lund(
         0.5,
         &[
-            [
-                1.0, 0.211, 0.260, 87.79, 6.65, 4.36, -3.21, 0.86, 13.09, -2.23, 3.70,
-            ],
-            [
-                1.0, 0.120, 0.350, 81.80, 4.99, 3.54, -1.52, 1.14, 9.04, -0.01, 2.49,
-            ],
+            [1.0, 0.211, 0.260, 87.79, 6.65, 4.36, -3.21, 0.86, 13.09, -2.23, 3.70],
+            [1.0, 0.120, 0.350, 81.80, 4.99, 3.54, -1.52, 1.14, 9.04, -0.01, 2.49],
         ],
     );
 }

@@ -40,11 +40,7 @@ struct Point {
 
 impl Point {
     fn at(&self, ratio: f64) -> (f64, f64) {
-        let c = self
-            .coefficients
-            .iter()
-            .find(|c| c.0 == ratio)
-            .expect("ratio computed");
+        let c = self.coefficients.iter().find(|c| c.0 == ratio).expect("ratio computed");
         (c.1, c.2)
     }
     /// (K(Λ)/K(1), B(Λ)/B(1))
@@ -59,14 +55,7 @@ fn operate(b: Bearing, s: f64, ratios: &[f64]) -> Point {
     let w = b.load_for_sommerfeld(OMEGA, s);
     let cp = b.clearance;
     let mut m = BearingModel::new(b);
-    let eq = equilibrium(
-        &mut m,
-        &OperatingPoint {
-            omega: OMEGA,
-            load: [w, 0.0],
-        },
-    )
-    .unwrap();
+    let eq = equilibrium(&mut m, &OperatingPoint { omega: OMEGA, load: [w, 0.0] }).unwrap();
     let mut all = ratios.to_vec();
     all.push(1.0);
     Point {
@@ -86,22 +75,13 @@ fn stiffness_above_synchronous_below_spin_speed_damping_reversed_deviation_growi
         let p = operate(datum(0.5, 1.0, None), s, &[0.25, 0.5, 2.0]);
         for sub in [0.25, 0.5] {
             let (k, b) = p.ratio(sub);
-            assert!(
-                k > 1.0 && b < 1.0,
-                "S {s}, Λ {sub}: K ratio {k:.4}, B ratio {b:.4}"
-            );
+            assert!(k > 1.0 && b < 1.0, "S {s}, Λ {sub}: K ratio {k:.4}, B ratio {b:.4}");
         }
         let (k2, b2) = p.ratio(2.0);
-        assert!(
-            k2 < 1.0 && b2 > 1.0,
-            "S {s}, Λ 2: K ratio {k2:.4}, B ratio {b2:.4}"
-        );
+        assert!(k2 < 1.0 && b2 > 1.0, "S {s}, Λ 2: K ratio {k2:.4}, B ratio {b2:.4}");
         // Deviations from synchronous grow with S (lighter load).
         let dev = (p.ratio(0.5).0 - 1.0, 1.0 - k2);
-        assert!(
-            dev.0 > previous.0 && dev.1 > previous.1,
-            "S {s}: deviations {dev:?} after {previous:?}"
-        );
+        assert!(dev.0 > previous.0 && dev.1 > previous.1, "S {s}: deviations {dev:?} after {previous:?}");
         previous = dev;
     }
 }
@@ -125,10 +105,7 @@ fn pivot_offset_flattens_frequency_dependency_and_cancels_it_near_s_0_375() {
     let p = operate(datum(0.6, 1.0, None), 0.375, &[0.5, 2.0]);
     for r in [0.5, 2.0] {
         let (k, b) = p.ratio(r);
-        assert!(
-            (k - 1.0).abs() < 0.01 && (b - 1.0).abs() < 0.01,
-            "Λ {r}: ratios {k:.4} {b:.4}"
-        );
+        assert!((k - 1.0).abs() < 0.01 && (b - 1.0).abs() < 0.01, "Λ {r}: ratios {k:.4} {b:.4}");
     }
     // The crossing itself, by bisection on S.
     let dev = |s: f64| operate(datum(0.6, 1.0, None), s, &[0.5]).ratio(0.5).0 - 1.0;
@@ -139,10 +116,7 @@ fn pivot_offset_flattens_frequency_dependency_and_cancels_it_near_s_0_375() {
         if dev(mid) > 0.0 { lo = mid } else { hi = mid }
     }
     println!("frequency dependency at offset 0.6 vanishes at S = {lo:.4}");
-    assert!(
-        (0.33..0.42).contains(&lo),
-        "frequency dependency vanishes at S = {lo:.4}"
-    );
+    assert!((0.33..0.42).contains(&lo), "frequency dependency vanishes at S = {lo:.4}");
 }
 
 #[test]
@@ -156,10 +130,7 @@ fn aspect_ratio_changes_the_ratios_by_only_a_few_percent() {
         for r in [0.25, 0.5, 2.0] {
             let (k, b) = p.ratio(r);
             let (k0, b0) = datum_point.ratio(r);
-            assert!(
-                common::rel(b, b0) < 0.01,
-                "L/D {ld} Λ {r}: B ratio {b:.4} vs {b0:.4}"
-            );
+            assert!(common::rel(b, b0) < 0.01, "L/D {ld} Λ {r}: B ratio {b:.4} vs {b0:.4}");
             assert_eq!(k > 1.0, k0 > 1.0, "trend changed");
         }
         // Same eccentricity as the datum pad: secant iteration on S.
@@ -178,10 +149,7 @@ fn aspect_ratio_changes_the_ratios_by_only_a_few_percent() {
         let p = operate(datum(0.5, ld, None), s1, &[0.25, 0.5]);
         for r in [0.25, 0.5] {
             let (k, k0) = (p.ratio(r).0, datum_point.ratio(r).0);
-            assert!(
-                common::rel(k, k0) < 0.05,
-                "L/D {ld} Λ {r} at e/Cp {target:.3}: K ratio {k:.4} vs {k0:.4}"
-            );
+            assert!(common::rel(k, k0) < 0.05, "L/D {ld} Λ {r} at e/Cp {target:.3}: K ratio {k:.4} vs {k0:.4}");
         }
     }
 }
@@ -193,10 +161,7 @@ fn pivot_flexibility_lowers_stiffness_below_synchronous_and_damping_everywhere_a
     let k_film = rigid.at(1.0).0;
     let mut previous = rigid;
     let spread = |p: &Point, pick: fn((f64, f64)) -> f64| {
-        let v: Vec<f64> = [0.25, 0.5, 0.75, 1.0]
-            .iter()
-            .map(|&r| pick(p.at(r)))
-            .collect();
+        let v: Vec<f64> = [0.25, 0.5, 0.75, 1.0].iter().map(|&r| pick(p.at(r))).collect();
         v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
     };
     let rigid_k_spread = spread(&previous, |c| c.0);
@@ -204,25 +169,13 @@ fn pivot_flexibility_lowers_stiffness_below_synchronous_and_damping_everywhere_a
     for mult in [10.0, 5.0, 2.0, 1.0, 0.5] {
         let p = operate(datum(0.5, 1.0, Some(mult * k_film)), 0.2, &ratios);
         for r in [0.25, 0.5, 0.75] {
-            assert!(
-                p.at(r).0 < previous.at(r).0,
-                "x{mult} Λ {r}: stiffness did not fall"
-            );
+            assert!(p.at(r).0 < previous.at(r).0, "x{mult} Λ {r}: stiffness did not fall");
         }
         for r in [0.25, 0.5, 0.75, 1.0, 2.0] {
-            assert!(
-                p.at(r).1 < previous.at(r).1,
-                "x{mult} Λ {r}: damping did not fall"
-            );
+            assert!(p.at(r).1 < previous.at(r).1, "x{mult} Λ {r}: damping did not fall");
         }
-        assert!(
-            spread(&p, |c| c.1) < spread(&previous, |c| c.1),
-            "x{mult}: damping curve not flatter"
-        );
-        assert!(
-            spread(&p, |c| c.0) < rigid_k_spread,
-            "x{mult}: stiffness curve not flatter than rigid"
-        );
+        assert!(spread(&p, |c| c.1) < spread(&previous, |c| c.1), "x{mult}: damping curve not flatter");
+        assert!(spread(&p, |c| c.0) < rigid_k_spread, "x{mult}: stiffness curve not flatter than rigid");
         previous = p;
     }
 }
@@ -236,20 +189,14 @@ fn more_pads_and_preload_reduce_the_sensitivity_to_frequency() {
                     .iter()
                     .map(|&n| operate(full(n, preload, between), s, &[0.5]).ratio(0.5).0 - 1.0)
                     .collect();
-                assert!(
-                    devs[0] > devs[1] && devs[1] > devs[2],
-                    "LBP {between} S {s} m {preload}: {devs:?}"
-                );
+                assert!(devs[0] > devs[1] && devs[1] > devs[2], "LBP {between} S {s} m {preload}: {devs:?}");
             }
         }
         // At light load preload keeps the coefficients near synchronous.
         for n in [4, 5, 6] {
             let d0 = operate(full(n, 0.0, between), 1.0, &[0.5]).ratio(0.5).0 - 1.0;
             let d5 = operate(full(n, 0.5, between), 1.0, &[0.5]).ratio(0.5).0 - 1.0;
-            assert!(
-                d5 < d0,
-                "{n} pads, LBP {between}: preload 0.5 deviation {d5:.4} vs {d0:.4}"
-            );
+            assert!(d5 < d0, "{n} pads, LBP {between}: preload 0.5 deviation {d5:.4} vs {d0:.4}");
         }
     }
 }

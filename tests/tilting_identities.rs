@@ -86,10 +86,8 @@ fn static_stiffness_fd(m: &mut BearingModel, eq: &Equilibrium) -> [[f64; 2]; 2] 
     for (col, (dx, dy)) in [(h, 0.0), (0.0, h)].into_iter().enumerate() {
         let mut p1 = pads.clone();
         let mut p2 = pads.clone();
-        let f1 =
-            force_with_pads_in_equilibrium(m, eq.x + dx, eq.y + dy, eq.omega, &mut p1).unwrap();
-        let f2 =
-            force_with_pads_in_equilibrium(m, eq.x - dx, eq.y - dy, eq.omega, &mut p2).unwrap();
+        let f1 = force_with_pads_in_equilibrium(m, eq.x + dx, eq.y + dy, eq.omega, &mut p1).unwrap();
+        let f2 = force_with_pads_in_equilibrium(m, eq.x - dx, eq.y - dy, eq.omega, &mut p2).unwrap();
         out[0][col] = -(f1.0 - f2.0) / (2.0 * h);
         out[1][col] = -(f1.1 - f2.1) / (2.0 * h);
     }
@@ -103,11 +101,7 @@ fn zero_frequency_stiffness_is_the_slope_of_the_static_load_curve() {
         (common::example("five-pad-lbp.json"), 7000.0, 10670.0),
         (common::example("four-pad-lop.json"), 6000.0, 5000.0),
         // flexible pivots: the pivot deflection is re-solved along the load curve as well
-        (
-            with(&five, &[("pivot_stiffness", "1.2e9")]),
-            7000.0,
-            10670.0,
-        ),
+        (with(&five, &[("pivot_stiffness", "1.2e9")]), 7000.0, 10670.0),
         // a load not along a pivot or between pads, so that all four entries matter
         (
             with(
@@ -144,11 +138,7 @@ fn zero_frequency_stiffness_is_the_slope_of_the_static_load_curve() {
 fn film_and_pivot_combine_as_impedances_in_series() {
     let datum = example_text("datum-pad.json");
     let kpiv = 2.0e8;
-    let (m, eq) = solve(
-        with(&datum, &[("pivot_stiffness", &format!("{kpiv}"))]),
-        3000.0,
-        8000.0,
-    );
+    let (m, eq) = solve(with(&datum, &[("pivot_stiffness", &format!("{kpiv}"))]), 3000.0, 8000.0);
     assert!(eq.pads[0].pivot > 0.0, "the pivot must deflect under load");
     let flexible = eq.dynamics(&m);
     let mut rigid = flexible.clone();
@@ -158,10 +148,7 @@ fn film_and_pivot_combine_as_impedances_in_series() {
         let z = reduce_at(&flexible, w)[(0, 0)];
         let zf = reduce_at(&rigid, w)[(0, 0)];
         let zs = series(zf, C64::new(kpiv, 0.0));
-        assert!(
-            (z - zs).norm() < 1e-9 * z.norm(),
-            "Λ {r}: {z} vs series {zs}"
-        );
+        assert!((z - zs).norm() < 1e-9 * z.norm(), "Λ {r}: {z} vs series {zs}");
         // Springs in series (ignoring the film's damping) give a different, wrong answer.
         let springs = zf.re * kpiv / (zf.re + kpiv);
         assert!(common::rel(z.re, springs) > 1e-3);
@@ -175,27 +162,13 @@ fn symmetric_four_pad_bearing_loaded_between_pads() {
         let pads = format!(
             r#"{{"count": 4, "arc_deg": 72, "pivot_offset": {offset}, "preload": 0.3, "first_pivot_deg": 45}}"#
         );
-        let b = with(
-            &lop,
-            &[
-                ("pads", &pads),
-                ("pad_density", "null"),
-                ("pad_inertia", "0"),
-            ],
-        );
+        let b = with(&lop, &[("pads", &pads), ("pad_density", "null"), ("pad_inertia", "0")]);
         let (m, eq) = solve(b, 6000.0, 5000.0);
-        assert!(
-            eq.y.abs() < 1e-9 * eq.x.abs(),
-            "journal must stay on the load line: y = {}",
-            eq.y
-        );
+        assert!(eq.y.abs() < 1e-9 * eq.x.abs(), "journal must stay on the load line: y = {}", eq.y);
         for c in eq.coefficients(&m, &[0.25, 0.5, 1.0, 2.0]) {
             for mat in [c.stiffness, c.damping] {
                 let scale = mat[(0, 0)].abs();
-                assert!(
-                    mat[(0, 1)].abs() < 1e-9 * scale && mat[(1, 0)].abs() < 1e-9 * scale,
-                    "{mat}"
-                );
+                assert!(mat[(0, 1)].abs() < 1e-9 * scale && mat[(1, 0)].abs() < 1e-9 * scale, "{mat}");
                 assert!(common::rel(mat[(1, 1)], mat[(0, 0)]) < 1e-9, "{mat}");
             }
         }

@@ -96,12 +96,9 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         (Some(r), _) => r,
         (None, Some(op)) => op.speed_rpm,
         (None, None) => {
-            return Err(InputError::new(
-                "--speed-rpm",
-                "missing",
-                "a speed in rpm (the file has no operating point)",
-            )
-            .into());
+            return Err(
+                InputError::new("--speed-rpm", "missing", "a speed in rpm (the file has no operating point)").into()
+            );
         }
     };
     if !(speed_rpm.is_finite() && speed_rpm > 0.0) {
@@ -109,11 +106,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     }
     let file_load = file_op.map(|op| op.load.components()).unwrap_or([0.0, 0.0]);
     let magnitude = file_load[0].hypot(file_load[1]);
-    let dir = if magnitude > 0.0 {
-        [file_load[0] / magnitude, file_load[1] / magnitude]
-    } else {
-        [1.0, 0.0]
-    };
+    let dir = if magnitude > 0.0 { [file_load[0] / magnitude, file_load[1] / magnitude] } else { [1.0, 0.0] };
     let omega = crate::geometry::rpm_to_rad_s(speed_rpm);
     let load = match (a.load, a.sommerfeld) {
         (Some(w), _) => {
@@ -144,17 +137,12 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     let coefficients = eq.coefficients(&model, &ratios);
     let out = build_output(&model, &op, &eq, &coefficients);
     match a.format {
-        Format::Json => println!(
-            "{}",
-            serde_json::to_string_pretty(&out).expect("serialisable output")
-        ),
+        Format::Json => println!("{}", serde_json::to_string_pretty(&out).expect("serialisable output")),
         Format::Csv => print_csv(&out),
         Format::Table => print_table(&out),
     }
     if let Some(path) = &a.plot {
-        let sweep: Vec<f64> = (0..=60)
-            .map(|i| 0.05 + i as f64 * (3.0 - 0.05) / 60.0)
-            .collect();
+        let sweep: Vec<f64> = (0..=60).map(|i| 0.05 + i as f64 * (3.0 - 0.05) / 60.0).collect();
         let curves = eq.coefficients(&model, &sweep);
         let sync = eq.coefficients(&model, &[1.0])[0];
         let title = format!(
@@ -168,12 +156,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     Ok(())
 }
 
-fn build_output(
-    model: &BearingModel,
-    op: &OperatingPoint,
-    eq: &Equilibrium,
-    coefs: &[BearingCoefficients],
-) -> Output {
+fn build_output(model: &BearingModel, op: &OperatingPoint, eq: &Equilibrium, coefs: &[BearingCoefficients]) -> Output {
     let b = &model.bearing;
     let w = op.load_magnitude();
     Output {
@@ -211,10 +194,8 @@ fn build_output(
                 frequency_ratio: c.frequency_ratio,
                 stiffness: rows(&c.stiffness),
                 damping: rows(&c.damping),
-                stiffness_dimensionless: (w > 0.0)
-                    .then(|| rows(&c.stiffness_dimensionless(b.clearance, w))),
-                damping_dimensionless: (w > 0.0)
-                    .then(|| rows(&c.damping_dimensionless(b.clearance, w, op.omega))),
+                stiffness_dimensionless: (w > 0.0).then(|| rows(&c.stiffness_dimensionless(b.clearance, w))),
+                damping_dimensionless: (w > 0.0).then(|| rows(&c.damping_dimensionless(b.clearance, w, op.omega))),
             })
             .collect(),
         conventions: CONVENTIONS,

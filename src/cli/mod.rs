@@ -95,18 +95,11 @@ where
 pub(crate) fn parse_list(field: &str, text: &str) -> Result<Vec<f64>, InputError> {
     text.split(',')
         .map(|s| {
-            let v: f64 = s.trim().parse().map_err(|_| {
-                InputError::new(
-                    field,
-                    format!("{s:?}"),
-                    "comma-separated numbers, e.g. 0.25,0.5,1,2",
-                )
-            })?;
-            if v.is_finite() && v >= 0.0 {
-                Ok(v)
-            } else {
-                Err(InputError::new(field, v, "finite numbers >= 0"))
-            }
+            let v: f64 = s
+                .trim()
+                .parse()
+                .map_err(|_| InputError::new(field, format!("{s:?}"), "comma-separated numbers, e.g. 0.25,0.5,1,2"))?;
+            if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(InputError::new(field, v, "finite numbers >= 0")) }
         })
         .collect()
 }

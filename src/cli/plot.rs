@@ -12,16 +12,8 @@ pub fn ratios_svg(
     curves: &[BearingCoefficients],
     sync: &BearingCoefficients,
 ) -> Result<(), String> {
-    if path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.eq_ignore_ascii_case("svg"))
-        != Some(true)
-    {
-        return Err(format!(
-            "--plot {}: the plot is written as SVG; give a file name ending in .svg",
-            path.display()
-        ));
+    if path.extension().and_then(|e| e.to_str()).map(|e| e.eq_ignore_ascii_case("svg")) != Some(true) {
+        return Err(format!("--plot {}: the plot is written as SVG; give a file name ending in .svg", path.display()));
     }
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
         let root = SVGBackend::new(path, (1100, 460)).into_drawing_area();
@@ -29,17 +21,11 @@ pub fn ratios_svg(
         let root = root.titled(title, ("sans-serif", 20))?;
         let panels = root.split_evenly((1, 2));
         let names = ["xx", "xy", "yx", "yy"];
-        let colors = [
-            RGBColor(31, 119, 180),
-            RGBColor(44, 160, 44),
-            RGBColor(148, 103, 189),
-            RGBColor(214, 39, 40),
-        ];
+        let colors = [RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(148, 103, 189), RGBColor(214, 39, 40)];
         for (panel, (label, pick)) in panels.iter().zip([
             (
                 "K(Λ)/K(1)",
-                (|c: &BearingCoefficients| c.stiffness)
-                    as fn(&BearingCoefficients) -> nalgebra::Matrix2<f64>,
+                (|c: &BearingCoefficients| c.stiffness) as fn(&BearingCoefficients) -> nalgebra::Matrix2<f64>,
             ),
             ("B(Λ)/B(1)", |c: &BearingCoefficients| c.damping),
         ]) {
@@ -59,12 +45,7 @@ pub fn ratios_svg(
                         k,
                         curves
                             .iter()
-                            .map(|c| {
-                                (
-                                    c.frequency_ratio,
-                                    pick(c)[(k / 2, k % 2)] / s[(k / 2, k % 2)],
-                                )
-                            })
+                            .map(|c| (c.frequency_ratio, pick(c)[(k / 2, k % 2)] / s[(k / 2, k % 2)]))
                             .collect(),
                     )
                 })
@@ -87,33 +68,16 @@ pub fn ratios_svg(
                 .x_label_area_size(40)
                 .y_label_area_size(55)
                 .build_cartesian_2d(0.0..xmax, (lo - pad)..(hi + pad))?;
-            chart
-                .configure_mesh()
-                .x_desc("Λ = ω/Ω")
-                .y_desc(label)
-                .draw()?;
-            chart.draw_series(LineSeries::new(
-                vec![(1.0, lo - pad), (1.0, hi + pad)],
-                BLACK.mix(0.3),
-            ))?;
+            chart.configure_mesh().x_desc("Λ = ω/Ω").y_desc(label).draw()?;
+            chart.draw_series(LineSeries::new(vec![(1.0, lo - pad), (1.0, hi + pad)], BLACK.mix(0.3)))?;
             for (k, pts) in series {
                 let c = colors[k];
                 chart
                     .draw_series(LineSeries::new(pts, c.stroke_width(2)))?
-                    .label(format!(
-                        "{}{}",
-                        if label.starts_with('K') { "k" } else { "b" },
-                        names[k]
-                    ))
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
-                    });
+                    .label(format!("{}{}", if label.starts_with('K') { "k" } else { "b" }, names[k]))
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()?;
+            chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
         }
         root.present()?;
         Ok(())

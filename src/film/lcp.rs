@@ -16,6 +16,8 @@ pub(crate) struct BandedCholesky {
     m: usize,
     /// `band[r * (m + 1) + d]` = L(r, r − d).
     band: Vec<f64>,
+    /// 1 / L(r, r).
+    inv_diag: Vec<f64>,
 }
 
 /// Coefficients of the discrete operator, borrowed from the pad solver.
@@ -61,11 +63,7 @@ pub(crate) fn row_weight(j: usize, m: usize) -> f64 {
 
 impl BandedCholesky {
     pub fn new(n: usize, m: usize) -> Self {
-        BandedCholesky {
-            n,
-            m,
-            band: vec![0.0; n * m * (m + 1)],
-        }
+        BandedCholesky { n, m, band: vec![0.0; n * m * (m + 1)], inv_diag: vec![0.0; n * m] }
     }
 
     /// Factor the symmetric-scaled operator with rows and columns of `cavitated` nodes replaced by
@@ -73,49 +71,48 @@ impl BandedCholesky {
     pub fn factor(&mut self, st: &Stencil, cavitated: &[bool]) -> bool {
         let (n, m) = (self.n, self.m);
         let w = m + 1;
-        let band = &mut self.band;
         for r in 0..n * m {
             let base = r * w;
             if cavitated[r] {
-                band[base] = 1.0;
-                band[base + 1..base + w].fill(0.0);
+                self.band[base] = 1.0;
+                self.inv_diag[r] = 1.0;
+                self.band[base + 1..base + w].fill(0.0);
                 continue;
             }
             let i = r / m;
             let j = r % m + 1;
             let omega = row_weight(j, m);
-            // Off-diagonal entries of the scaled operator, column c = r − d.
-            for d in (1..=m.min(r)).rev() {
+            let reach = m.min(r);
+            // Off-diagonal entries of the scaled operator, column c = r − d, from the farthest in.
+            for d in (1..=reach).rev() {
                 let c = r - d;
                 if cavitated[c] {
-                    band[base + d] = 0.0;
+                    self.band[base + d] = 0.0;
                     continue;
                 }
-                let mut a = if d == 1 && j > 1 {
+                let a = if d == 1 && j > 1 {
                     -st.c_node[i] * st.inv_dz2
                 } else if d == m {
                     -omega * st.a_face[i] * st.inv_dt2
                 } else {
                     0.0
                 };
-                // Subtract Σ_k L(r,k) L(c,k) over the common band.
+                // Σ_k L(r,k) L(c,k) over the common band: L(r, r−e) · L(c, c−(e−d)), e = d+1..=reach.
                 let cb = c * w;
-                for e in d + 1..=m.min(r) {
-                    // k = r − e; L(c, k) has offset e − d.
-                    a -= band[base + e] * band[cb + e - d];
-                }
-                band[base + d] = a / band[cb];
+                let (row, col) = self.band.split_at_mut(base);
+                let lr = &col[d + 1..=reach];
+                let lc = &row[cb + 1..cb + 1 + reach - d];
+                let dot: f64 = lr.iter().zip(lc).map(|(a, b)| a * b).sum();
+                col[d] = (a - dot) * self.inv_diag[c];
             }
-            let mut diag = omega
-                * ((st.a_face[i] + st.a_face[i + 1]) * st.inv_dt2
-                    + 2.0 * st.c_node[i] * st.inv_dz2);
-            for d in 1..=m.min(r) {
-                diag -= band[base + d] * band[base + d];
-            }
+            let lr = &self.band[base + 1..=base + reach];
+            let sq: f64 = lr.iter().map(|v| v * v).sum();
+            let diag = omega * ((st.a_face[i] + st.a_face[i + 1]) * st.inv_dt2 + 2.0 * st.c_node[i] * st.inv_dz2) - sq;
             if !(diag > 0.0) {
                 return false;
             }
-            band[base] = diag.sqrt();
+            self.band[base] = diag.sqrt();
+            self.inv_diag[r] = 1.0 / self.band[base];
         }
         true
     }
@@ -126,19 +123,23 @@ impl BandedCholesky {
         let w = m + 1;
         let band = &self.band;
         for r in 0..nn {
-            let base = r * w;
-            let mut s = x[r];
-            for d in 1..=m.min(r) {
-                s -= band[base + d] * x[r - d];
-            }
-            x[r] = s / band[base];
+            let reach = m.min(r);
+            let l = &band[r * w + 1..=r * w + reach];
+            // x[r − d] for d = 1..=reach, i.e. x[r−reach..r] reversed.
+            let prev = &x[r - reach..r];
+            let dot: f64 = l.iter().zip(prev.iter().rev()).map(|(a, b)| a * b).sum();
+            x[r] = (x[r] - dot) * self.inv_diag[r];
         }
+        // Back substitution column by column: x[r] is final, then remove it from the rows above.
         for r in (0..nn).rev() {
-            let mut s = x[r];
-            for d in 1..=m.min(nn - 1 - r) {
-                s -= band[(r + d) * w + d] * x[r + d];
+            x[r] *= self.inv_diag[r];
+            let reach = m.min(r);
+            let xr = x[r];
+            let l = &band[r * w + 1..=r * w + reach];
+            let (head, _) = x.split_at_mut(r);
+            for (d, lv) in l.iter().enumerate() {
+                head[r - 1 - d] -= lv * xr;
             }
-            x[r] = s / band[r * w];
         }
     }
 }
@@ -159,10 +160,7 @@ pub(crate) fn solve_swift_stieber(
     residual: &mut [f64],
 ) -> Result<LcpOutcome, &'static str> {
     let (n, m) = (chol.n, chol.m);
-    let b_scale = b_col
-        .iter()
-        .fold(0.0f64, |a, &b| a.max(b.abs()))
-        .max(f64::MIN_POSITIVE);
+    let b_scale = b_col.iter().fold(0.0f64, |a, &b| a.max(b.abs())).max(f64::MIN_POSITIVE);
     const MAX_STEPS: usize = 200;
     for step in 0..MAX_STEPS {
         if !chol.factor(st, cavitated) {
@@ -170,18 +168,11 @@ pub(crate) fn solve_swift_stieber(
         }
         for r in 0..n * m {
             let j = r % m + 1;
-            p[r] = if cavitated[r] {
-                0.0
-            } else {
-                row_weight(j, m) * b_col[r / m]
-            };
+            p[r] = if cavitated[r] { 0.0 } else { row_weight(j, m) * b_col[r / m] };
         }
         chol.solve(p);
         st.apply(n, m, p, residual);
-        let p_scale = p
-            .iter()
-            .fold(0.0f64, |a, &v| a.max(v.abs()))
-            .max(f64::MIN_POSITIVE);
+        let p_scale = p.iter().fold(0.0f64, |a, &v| a.max(v.abs())).max(f64::MIN_POSITIVE);
         let (tol_p, tol_w) = (1e-11 * p_scale, 1e-11 * b_scale);
         let mut changed = false;
         for r in 0..n * m {
@@ -202,9 +193,7 @@ pub(crate) fn solve_swift_stieber(
                     *v = 0.0;
                 }
             }
-            return Ok(LcpOutcome {
-                iterations: step + 1,
-            });
+            return Ok(LcpOutcome { iterations: step + 1 });
         }
     }
     Err("active-set iteration for the cavitation boundary did not terminate")
@@ -259,15 +248,8 @@ mod tests {
         let th = |k: f64| k * dth;
         let a_face: Vec<f64> = (0..nf).map(|f| h(th(f as f64 + 0.5)).powi(3)).collect();
         let c_node: Vec<f64> = (0..n).map(|i| h(th(i as f64 + 1.0)).powi(3)).collect();
-        let b_col: Vec<f64> = (0..n)
-            .map(|i| -6.0 * (a_face[i + 1].cbrt() - a_face[i].cbrt()) / dth)
-            .collect();
-        let st = Stencil {
-            a_face: &a_face,
-            c_node: &c_node,
-            inv_dt2: 1.0 / (dth * dth),
-            inv_dz2: 1.0 / 0.04,
-        };
+        let b_col: Vec<f64> = (0..n).map(|i| -6.0 * (a_face[i + 1].cbrt() - a_face[i].cbrt()) / dth).collect();
+        let st = Stencil { a_face: &a_face, c_node: &c_node, inv_dt2: 1.0 / (dth * dth), inv_dz2: 1.0 / 0.04 };
         let mut chol = BandedCholesky::new(n, m);
         let mut cav = vec![false; n * m];
         let mut p = vec![0.0; n * m];
@@ -281,8 +263,7 @@ mod tests {
             assert!((a - b).abs() < 1e-9 * scale, "{a} vs {b}");
         }
         // Warm start from the converged set: one factorisation.
-        let again =
-            solve_swift_stieber(&mut chol, &st, &b_col, &mut cav, &mut p, &mut res).unwrap();
+        let again = solve_swift_stieber(&mut chol, &st, &b_col, &mut cav, &mut p, &mut res).unwrap();
         assert_eq!(again.iterations, 1);
     }
 }

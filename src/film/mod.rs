@@ -18,6 +18,7 @@
 //! Perturbation (dynamic-coefficient) solves reuse whichever factorisation the static solve used.
 //! Nothing in [`PadFilm::solve`] or [`PadFilm::coefficients`] allocates.
 
+mod capacitance;
 mod lcp;
 
 use nalgebra::{Matrix4, Vector4};
@@ -77,6 +78,8 @@ enum Path {
     Modal,
     /// Axial modes, negative pressures clipped (Gümbel).
     Clipped,
+    /// Swift–Stieber complementarity, few cavitated nodes: capacitance correction of the modes.
+    Capacitance,
     /// Swift–Stieber complementarity on the banded factorisation.
     ActiveSet,
 }
@@ -91,12 +94,7 @@ struct Basis {
 
 impl Basis {
     fn new(pad: &PadGeometry, thetas: impl Iterator<Item = f64>) -> Self {
-        let mut b = Basis {
-            cos_t: vec![],
-            sin_t: vec![],
-            cos_p: vec![],
-            sin_p: vec![],
-        };
+        let mut b = Basis { cos_t: vec![], sin_t: vec![], cos_p: vec![], sin_p: vec![] };
         for t in thetas {
             b.cos_t.push(t.cos());
             b.sin_t.push(t.sin());
@@ -162,6 +160,7 @@ pub struct PadFilm {
     field: Vec<f64>,
     cavitated: Vec<bool>,
     chol: BandedCholesky,
+    cap: capacitance::Capacitance,
     path: Path,
     solved: bool,
     // perturbation work storage
@@ -239,6 +238,7 @@ impl PadFilm {
             field: vec![0.0; n * m],
             cavitated: vec![false; n * m],
             chol: BandedCholesky::new(n, m),
+            cap: capacitance::Capacitance::new(n, m),
             path: Path::Modal,
             solved: false,
             work_col: vec![0.0; n],
@@ -261,6 +261,11 @@ impl PadFilm {
     /// 1e-9 of the film's natural force scale μ Ω R³ L / Cp².
     pub fn negligible_load(&self, omega: f64) -> f64 {
         1e-9 * self.force_scale * omega.abs() * self.l_over_r
+    }
+
+    /// Number of half-pad nodes the last solve found cavitated (Swift–Stieber) or clipped (Gümbel).
+    pub fn cavitated_nodes(&self) -> usize {
+        self.cavitated.iter().filter(|&&c| c).count()
     }
 
     /// Machined pad clearance Cp [m].
@@ -290,11 +295,7 @@ impl PadFilm {
         let h = |phi: f64| c0 - a * phi.cos() - b * phi.sin();
         let mut hmin = h(pl).min(h(pt));
         let star = b.atan2(a);
-        for cand in [
-            star - 2.0 * std::f64::consts::PI,
-            star,
-            star + 2.0 * std::f64::consts::PI,
-        ] {
+        for cand in [star - 2.0 * std::f64::consts::PI, star, star + 2.0 * std::f64::consts::PI] {
             if cand > pl && cand < pt {
                 hmin = hmin.min(c0 - a.hypot(b));
             }
@@ -324,8 +325,7 @@ impl PadFilm {
         let hxi = s.pivot / self.cp;
         let hd = rpiv_cp * s.tilt;
         let film = |bs: &Basis, k: usize| {
-            1.0 - pm * bs.cos_p[k] - hx * bs.cos_t[k] - hy * bs.sin_t[k] + hxi * bs.cos_p[k]
-                - hd * bs.sin_p[k]
+            1.0 - pm * bs.cos_p[k] - hx * bs.cos_t[k] - hy * bs.sin_t[k] + hxi * bs.cos_p[k] - hd * bs.sin_p[k]
         };
         for f in 0..=n {
             let h = film(&self.face, f);
@@ -342,11 +342,26 @@ impl PadFilm {
             self.c_node[i] = g.gz * h * h * h;
             let bs = &self.node;
             let hdot = -vx * bs.cos_t[i] - vy * bs.sin_t[i] + vxi * bs.cos_p[i] - vd * bs.sin_p[i];
-            self.rhs[i] =
-                -(6.0 * omega * (self.h_face[i + 1] - self.h_face[i]) / self.dtheta + 12.0 * hdot);
+            self.rhs[i] = -(6.0 * omega * (self.h_face[i + 1] - self.h_face[i]) / self.dtheta + 12.0 * hdot);
         }
         self.omega = omega;
 
+        // Nothing drives pressure (the film diverges everywhere and nothing squeezes in): with an
+        // M-matrix operator the complementarity solution is exactly p = 0.
+        if self.cavitation != Cavitation::None && self.rhs.iter().all(|&b| b <= 0.0) {
+            self.field.fill(0.0);
+            self.modes.fill(0.0);
+            self.cavitated.fill(true);
+            self.path = Path::ActiveSet;
+            let st =
+                Stencil { a_face: &self.a_face, c_node: &self.c_node, inv_dt2: self.inv_dt2, inv_dz2: self.inv_dz2 };
+            // The factorisation of an all-cavitated pad is the identity: keep it consistent for
+            // perturbation solves (which then give p′ = 0).
+            self.chol.factor(&st, &self.cavitated);
+            self.last_lcp_steps = 0;
+            self.solved = true;
+            return Ok(PadLoads { min_film, loaded: false, ..Default::default() });
+        }
         // Axial modes: factor each mode's tridiagonal and solve with the z-uniform load.
         for k in 0..m {
             self.factor_mode(k);
@@ -357,13 +372,7 @@ impl PadFilm {
                 self.work_col[i] = bk * self.rhs[i];
             }
             let (col, out) = (&self.work_col, &mut self.modes[k * n..(k + 1) * n]);
-            solve_mode(
-                &self.a_face,
-                self.inv_dt2,
-                &self.inv_d[k * n..(k + 1) * n],
-                col,
-                out,
-            );
+            solve_mode(&self.a_face, self.inv_dt2, &self.inv_d[k * n..(k + 1) * n], col, out);
         }
         modes_to_field(n, m, &self.modes, &self.sines, &mut self.field);
         let negative = self.field.iter().any(|&p| p < 0.0);
@@ -387,32 +396,40 @@ impl PadFilm {
                         *c = p < 0.0;
                     }
                 }
-                let st = Stencil {
-                    a_face: &self.a_face,
-                    c_node: &self.c_node,
-                    inv_dt2: self.inv_dt2,
-                    inv_dz2: self.inv_dz2,
-                };
-                let out = lcp::solve_swift_stieber(
-                    &mut self.chol,
-                    &st,
-                    &self.rhs,
-                    &mut self.cavitated,
-                    &mut self.field,
-                    &mut self.work_field,
-                )
-                .map_err(|e| SolveError::NoConvergence {
-                    what: e.into(),
-                    iterations: 200,
-                    residual: f64::NAN,
-                })?;
-                self.last_lcp_steps = out.iterations;
-                Path::ActiveSet
+                match self.solve_capacitance() {
+                    capacitance::Outcome::Converged { steps } => {
+                        self.last_lcp_steps = steps;
+                        Path::Capacitance
+                    }
+                    capacitance::Outcome::TooLarge => {
+                        let st = Stencil {
+                            a_face: &self.a_face,
+                            c_node: &self.c_node,
+                            inv_dt2: self.inv_dt2,
+                            inv_dz2: self.inv_dz2,
+                        };
+                        let out = lcp::solve_swift_stieber(
+                            &mut self.chol,
+                            &st,
+                            &self.rhs,
+                            &mut self.cavitated,
+                            &mut self.field,
+                            &mut self.work_field,
+                        )
+                        .map_err(|e| SolveError::NoConvergence {
+                            what: e.into(),
+                            iterations: 200,
+                            residual: f64::NAN,
+                        })?;
+                        self.last_lcp_steps = out.iterations;
+                        Path::ActiveSet
+                    }
+                }
             }
         };
         self.solved = true;
         let mut loads = match self.path {
-            Path::Modal => {
+            Path::Modal | Path::Capacitance => {
                 axial_integral_modes(n, m, &self.modes, &self.zeta, &mut self.work_col);
                 self.functionals(&self.work_col)
             }
@@ -457,13 +474,7 @@ impl PadFilm {
             cpp += self.node.cos_p[i] * v;
         }
         let f = self.force_scale * self.dtheta;
-        PadLoads {
-            fx: -f * sc,
-            fy: -f * ss,
-            moment: -self.rpiv * f * sp,
-            radial: f * cpp,
-            ..Default::default()
-        }
+        PadLoads { fx: -f * sc, fy: -f * ss, moment: -self.rpiv * f * sp, radial: f * cpp, ..Default::default() }
     }
 
     /// Film stiffness and damping matrices at the state of the last successful [`solve`].
@@ -496,10 +507,7 @@ impl PadFilm {
 
     /// Conductance derivatives d(g h̄³)/dh̄ at the last solved state.
     fn prepare_perturbation(&mut self) {
-        assert!(
-            self.solved,
-            "PadFilm perturbation requested without a successful solve"
-        );
+        assert!(self.solved, "PadFilm perturbation requested without a successful solve");
         for f in 0..=self.n {
             let h = self.h_face[f];
             let g = self.flow.factors(h * self.cp, self.omega);
@@ -536,7 +544,7 @@ impl PadFilm {
         let (n, m) = (self.n, self.m);
         let (cp, rpiv) = (self.cp, self.rpiv);
         match self.path {
-            Path::Modal | Path::Clipped => {
+            Path::Modal | Path::Clipped | Path::Capacitance => {
                 for k in 0..m {
                     let bk = self.beta[k];
                     let ek = self.eig[k];
@@ -545,11 +553,8 @@ impl PadFilm {
                     for i in 0..n {
                         let mut r = bk * self.work_col[i];
                         if displacement {
-                            let al =
-                                self.da_face[i] * self.face.dh(i, dof, cp, rpiv) * self.inv_dt2;
-                            let ar = self.da_face[i + 1]
-                                * self.face.dh(i + 1, dof, cp, rpiv)
-                                * self.inv_dt2;
+                            let al = self.da_face[i] * self.face.dh(i, dof, cp, rpiv) * self.inv_dt2;
+                            let ar = self.da_face[i + 1] * self.face.dh(i + 1, dof, cp, rpiv) * self.inv_dt2;
                             let cz = self.dc_node[i] * self.node.dh(i, dof, cp, rpiv) * ek;
                             let pw = if i > 0 { pk[i - 1] } else { 0.0 };
                             let pe = if i + 1 < n { pk[i + 1] } else { 0.0 };
@@ -557,19 +562,15 @@ impl PadFilm {
                         }
                         rk[i] = r;
                     }
-                    let (rk, out) = (
-                        &self.work_field[..n],
-                        &mut self.work_modes[k * n..(k + 1) * n],
-                    );
-                    solve_mode(
-                        &self.a_face,
-                        self.inv_dt2,
-                        &self.inv_d[k * n..(k + 1) * n],
-                        rk,
-                        out,
-                    );
+                    let (rk, out) = (&self.work_field[..n], &mut self.work_modes[k * n..(k + 1) * n]);
+                    solve_mode(&self.a_face, self.inv_dt2, &self.inv_d[k * n..(k + 1) * n], rk, out);
                 }
-                if self.path == Path::Modal {
+                if self.path == Path::Capacitance {
+                    let mut wm = std::mem::take(&mut self.work_modes);
+                    self.constrain_perturbation(&mut wm);
+                    self.work_modes = wm;
+                }
+                if self.path != Path::Clipped {
                     let mut col = std::mem::take(&mut self.work_col);
                     axial_integral_modes(n, m, &self.work_modes, &self.zeta, &mut col);
                     let l = self.functionals(&col);
@@ -611,11 +612,8 @@ impl PadFilm {
                 // Right-hand side on the free nodes, scaled like the factorised rows.
                 for r in 0..n * m {
                     let j = r % m + 1;
-                    rhs[r] = if self.cavitated[r] {
-                        0.0
-                    } else {
-                        lcp::row_weight(j, m) * (self.work_col[r / m] - rhs[r])
-                    };
+                    rhs[r] =
+                        if self.cavitated[r] { 0.0 } else { lcp::row_weight(j, m) * (self.work_col[r / m] - rhs[r]) };
                 }
                 self.chol.solve(rhs);
                 let mut col = std::mem::take(&mut self.work_col);
@@ -654,11 +652,7 @@ fn solve_mode(a_face: &[f64], inv_dt2: f64, inv_d: &[f64], rhs: &[f64], out: &mu
     let n = rhs.len();
     let mut prev = 0.0;
     for i in 0..n {
-        let y = if i == 0 {
-            rhs[0]
-        } else {
-            rhs[i] + a_face[i] * inv_dt2 * inv_d[i - 1] * prev
-        };
+        let y = if i == 0 { rhs[0] } else { rhs[i] + a_face[i] * inv_dt2 * inv_d[i - 1] * prev };
         out[i] = y;
         prev = y;
     }

@@ -12,9 +12,7 @@ pub fn bearing(json: &str) -> Bearing {
 /// Read one of the shipped examples.
 pub fn example(name: &str) -> Bearing {
     let path = format!("{}/examples/{name}", env!("CARGO_MANIFEST_DIR"));
-    tiltpad::config::load_file(std::path::Path::new(&path))
-        .unwrap()
-        .1
+    tiltpad::config::load_file(std::path::Path::new(&path)).unwrap().1
 }
 
 pub fn rel(a: f64, b: f64) -> f64 {

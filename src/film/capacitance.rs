@@ -1,0 +1,240 @@
+//! Swift–Stieber cavitation of a few nodes as a low-rank correction of the modal solve.
+//!
+//! A loaded pad usually cavitates at a handful of nodes. With the cavitated set C, the constrained
+//! problem is `A p = b + E λ`, `p_C = 0`, where E holds the (mirror-symmetric) point sources at
+//! C and λ = (A p − b)_C are the complementarity multipliers. With G = A⁻¹ applied by the axial
+//! modes, `λ = −S⁻¹ (G b)_C` with the capacitance matrix `S = (G E)_C` (|C| × |C|). Each column
+//! of G E is one modal solve with a point source, so a step costs |C| fast solves instead of a
+//! banded factorisation. The primal–dual active-set update is the same as in [`super::lcp`];
+//! above [`MAX_NODES`] cavitated nodes the banded path takes over.
+
+use super::{PadFilm, solve_mode};
+
+/// Largest cavitated set handled by the capacitance method.
+pub(super) const MAX_NODES: usize = 48;
+
+/// Work storage of the capacitance method (allocated once per pad).
+pub(super) struct Capacitance {
+    /// Node indices r = i·m + j − 1 of the cavitated set.
+    pub nodes: Vec<usize>,
+    /// Modal amplitudes of G E, `[c·m·n + k·n + i]`.
+    pub green: Vec<f64>,
+    /// LU factors of S (row-major, `MAX_NODES` stride) and row permutation.
+    pub lu: Vec<f64>,
+    pub perm: Vec<usize>,
+    pub rhs: Vec<f64>,
+    /// Unconstrained (full-film) modal amplitudes of the static solve.
+    pub free_modes: Vec<f64>,
+    pub free_field: Vec<f64>,
+    /// Unconstrained perturbation amplitudes.
+    pub pert_free: Vec<f64>,
+}
+
+impl Capacitance {
+    pub fn new(n: usize, m: usize) -> Self {
+        Capacitance {
+            nodes: Vec::with_capacity(MAX_NODES),
+            green: vec![0.0; MAX_NODES * m * n],
+            lu: vec![0.0; MAX_NODES * MAX_NODES],
+            perm: vec![0; MAX_NODES],
+            rhs: vec![0.0; MAX_NODES],
+            free_modes: vec![0.0; m * n],
+            free_field: vec![0.0; n * m],
+            pert_free: vec![0.0; m * n],
+        }
+    }
+}
+
+/// Outcome of the capacitance iteration.
+pub(super) enum Outcome {
+    Converged {
+        steps: usize,
+    },
+    /// The cavitated set grew beyond [`MAX_NODES`]: `cavitated` holds the last set.
+    TooLarge,
+}
+
+impl PadFilm {
+    /// Modal amplitude of a unit mirror-symmetric point source at half-pad row j (1..=m) in mode k.
+    #[inline]
+    fn point_source(&self, k: usize, j: usize) -> f64 {
+        let nz = 2 * self.m;
+        let pair = if j == self.m { 1.0 } else { 2.0 };
+        2.0 / nz as f64 * pair * self.sines[k * self.m + j - 1]
+    }
+
+    /// Value at node r of a modal field.
+    #[inline]
+    fn value_at(&self, modes: &[f64], r: usize) -> f64 {
+        let (n, m) = (self.n, self.m);
+        let (i, j) = (r / m, r % m);
+        (0..m).map(|k| modes[k * n + i] * self.sines[k * m + j]).sum()
+    }
+
+    /// Build G E and the LU factors of S for the current cavitated set.
+    fn factor_capacitance(&mut self) -> bool {
+        let (n, m) = (self.n, self.m);
+        let nc = self.cap.nodes.len();
+        for c in 0..nc {
+            let r = self.cap.nodes[c];
+            let (i, j) = (r / m, r % m + 1);
+            for k in 0..m {
+                let source = self.point_source(k, j);
+                self.work_col.fill(0.0);
+                self.work_col[i] = source;
+                let base = c * m * n + k * n;
+                let out = &mut self.cap.green[base..base + n];
+                solve_mode(&self.a_face, self.inv_dt2, &self.inv_d[k * n..(k + 1) * n], &self.work_col, out);
+            }
+        }
+        // S[a][c] = value of source c's field at node a.
+        for a in 0..nc {
+            let ra = self.cap.nodes[a];
+            for c in 0..nc {
+                let g = &self.cap.green[c * m * n..(c + 1) * m * n];
+                let v = self.value_at(g, ra);
+                self.cap.lu[a * MAX_NODES + c] = v;
+            }
+        }
+        lu_factor(&mut self.cap.lu, &mut self.cap.perm, nc)
+    }
+
+    /// Constrained modal amplitudes `out = free + Σ λ_c G e_c` with λ from `(free)_C`; returns λ
+    /// in `cap.rhs`.
+    fn capacitance_correct(&mut self, free: &[f64], out: &mut [f64]) {
+        let (n, m) = (self.n, self.m);
+        let nc = self.cap.nodes.len();
+        for a in 0..nc {
+            self.cap.rhs[a] = -self.value_at(free, self.cap.nodes[a]);
+        }
+        lu_solve(&self.cap.lu, &self.cap.perm, nc, &mut self.cap.rhs);
+        out.copy_from_slice(free);
+        for c in 0..nc {
+            let l = self.cap.rhs[c];
+            let g = &self.cap.green[c * m * n..(c + 1) * m * n];
+            for (o, gv) in out.iter_mut().zip(g) {
+                *o += l * gv;
+            }
+        }
+    }
+
+    /// Primal–dual active-set iteration on the capacitance system, starting from `cavitated`.
+    /// On entry `modes`/`field` hold the full-film solution; on success they hold the constrained one.
+    pub(super) fn solve_capacitance(&mut self) -> Outcome {
+        let (n, m) = (self.n, self.m);
+        self.cap.free_modes.copy_from_slice(&self.modes);
+        self.cap.free_field.copy_from_slice(&self.field);
+        let b_scale = self.rhs.iter().fold(0.0f64, |a, &b| a.max(b.abs())).max(f64::MIN_POSITIVE);
+        for step in 0..100 {
+            self.cap.nodes.clear();
+            for (r, &c) in self.cavitated.iter().enumerate() {
+                if c {
+                    if self.cap.nodes.len() == MAX_NODES {
+                        return Outcome::TooLarge;
+                    }
+                    self.cap.nodes.push(r);
+                }
+            }
+            if !self.factor_capacitance() {
+                return Outcome::TooLarge;
+            }
+            let free = std::mem::take(&mut self.cap.free_modes);
+            let mut modes = std::mem::take(&mut self.modes);
+            self.capacitance_correct(&free, &mut modes);
+            self.cap.free_modes = free;
+            super::modes_to_field(n, m, &modes, &self.sines, &mut self.field);
+            self.modes = modes;
+            // λ_c are the multipliers (A p − b) at the cavitated nodes, in units of the point
+            // source: scale them like b for the sign test.
+            let p_scale = self.field.iter().fold(0.0f64, |a, &v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+            let (tol_p, tol_w) = (1e-11 * p_scale, 1e-11 * b_scale);
+            let mut changed = false;
+            for (c, &r) in self.cap.nodes.iter().enumerate() {
+                if self.cap.rhs[c] < -tol_w {
+                    self.cavitated[r] = false;
+                    changed = true;
+                }
+            }
+            for r in 0..n * m {
+                if !self.cavitated[r] && self.field[r] < -tol_p {
+                    self.cavitated[r] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                for (p, &c) in self.field.iter_mut().zip(&self.cavitated) {
+                    if c || *p < 0.0 {
+                        *p = 0.0;
+                    }
+                }
+                return Outcome::Converged { steps: step + 1 };
+            }
+        }
+        Outcome::TooLarge
+    }
+
+    /// Apply the cavitation constraint to a perturbation's modal amplitudes in place (p′_C = 0).
+    pub(super) fn constrain_perturbation(&mut self, modes: &mut [f64]) {
+        let mut free = std::mem::take(&mut self.cap.pert_free);
+        free.copy_from_slice(modes);
+        self.capacitance_correct(&free, modes);
+        self.cap.pert_free = free;
+    }
+}
+
+/// In-place LU factorisation with partial pivoting of the leading `n × n` block (stride
+/// [`MAX_NODES`]). Returns false if singular.
+fn lu_factor(a: &mut [f64], perm: &mut [usize], n: usize) -> bool {
+    let s = MAX_NODES;
+    for (i, p) in perm.iter_mut().enumerate().take(n) {
+        *p = i;
+    }
+    for col in 0..n {
+        let (mut best, mut piv) = (0.0, col);
+        for row in col..n {
+            let v = a[row * s + col].abs();
+            if v > best {
+                best = v;
+                piv = row;
+            }
+        }
+        if !(best > 0.0) {
+            return false;
+        }
+        if piv != col {
+            for k in 0..n {
+                a.swap(col * s + k, piv * s + k);
+            }
+            perm.swap(col, piv);
+        }
+        let d = a[col * s + col];
+        for row in col + 1..n {
+            let f = a[row * s + col] / d;
+            a[row * s + col] = f;
+            for k in col + 1..n {
+                a[row * s + k] -= f * a[col * s + k];
+            }
+        }
+    }
+    true
+}
+
+/// Solve with the factors of [`lu_factor`]; `x` holds b on entry.
+fn lu_solve(a: &[f64], perm: &[usize], n: usize, x: &mut [f64]) {
+    let s = MAX_NODES;
+    let mut y = [0.0; MAX_NODES];
+    for i in 0..n {
+        let mut v = x[perm[i]];
+        for k in 0..i {
+            v -= a[i * s + k] * y[k];
+        }
+        y[i] = v;
+    }
+    for i in (0..n).rev() {
+        let mut v = y[i];
+        for k in i + 1..n {
+            v -= a[i * s + k] * x[k];
+        }
+        x[i] = v / a[i * s + i];
+    }
+}
