@@ -630,6 +630,15 @@ fn solve_flexible(
         let tol = 1e-11 * cp.max(xi.abs());
         if hi.is_finite() && ((next - xi).abs() <= tol || hi - lo <= 0.1 * tol) {
             let (t, l, u) = solve_tilt(film, x, y, next, omega, branch, tilt)?;
+            // A collapsed bracket must hold a root (Fr jumps where a bistable pad changes state).
+            let g = l.radial - kp * next;
+            if g.abs() > 1e-6 * (kp * cp).max(l.radial.abs()) {
+                return Err(SolveError::NoConvergence {
+                    what: format!("pivot deflection at {:.1} deg (pivot force jumps)", pad.pivot_angle.to_degrees()),
+                    iterations: 0,
+                    residual: g,
+                });
+            }
             return Ok((PadMotion { tilt: t, pivot: next, ..Default::default() }, l, u));
         }
         xi = next;

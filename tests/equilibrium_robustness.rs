@@ -24,17 +24,27 @@ fn bearing(pads: usize, preload: f64, offset: f64, first: f64, kpiv: Option<f64>
 /// sweep is `flexible_pivot_sweep`, behind `--ignored`: ~30 s).
 #[test]
 fn cold_start_equilibrium_satisfies_every_equation() {
-    let n = sweep(&[3, 4, 5, 6, 8], &[None]) + sweep(&[4, 5], &[Some(3e8)]);
-    assert_eq!(n, 5 * 81 + 2 * 81);
+    let (solved, jumps) = sweep(&[3, 4, 5, 6, 8], &[None]);
+    assert_eq!((solved, jumps), (5 * 81, 0));
+    let (solved, jumps) = sweep(&[4, 5], &[Some(3e8)]);
+    assert_eq!((solved, jumps), (2 * 81, 0));
 }
 
+/// On flexible pivots a bistable pad (e′ ≤ 0, offset pivot) can have a set-valued pivot force:
+/// the deflection moves e′ across the jump between its two states, and no equilibrium exists in
+/// either. Such a case must end with the named error, never with a wrong answer.
 #[test]
-#[ignore = "long: every pad count with flexible pivots"]
+#[ignore = "long: every pad count with flexible pivots (~40 s)"]
 fn flexible_pivot_sweep() {
-    assert_eq!(sweep(&[3, 4, 5, 6, 8], &[Some(3e8), Some(3e9)]), 10 * 81);
+    let (solved, jumps) = sweep(&[3, 4, 5, 6, 8], &[Some(3e8), Some(3e9)]);
+    println!("flexible sweep: {solved} solved, {jumps} with a set-valued pivot force");
+    assert_eq!(solved + jumps, 10 * 81);
+    assert!(jumps <= 10 * 81 / 50, "{jumps} cases without equilibrium");
 }
 
-fn sweep(pad_counts: &[usize], pivots: &[Option<f64>]) -> usize {
+/// (cases solved with every equation satisfied, cases ending with the pivot-force jump error)
+fn sweep(pad_counts: &[usize], pivots: &[Option<f64>]) -> (usize, usize) {
+    let mut jumps = 0;
     let omega = 900.0;
     let mut cases = 0;
     for &pads in pad_counts {
@@ -52,7 +62,14 @@ fn sweep(pad_counts: &[usize], pivots: &[Option<f64>]) -> usize {
                             let what = format!(
                                 "{pads} pads from {first:.0} deg, m {preload}, offset {offset}, kpiv {kpiv:?}, S {s}"
                             );
-                            let eq = equilibrium(&mut m, &op).unwrap_or_else(|e| panic!("{what}: {e}"));
+                            let eq = match equilibrium(&mut m, &op) {
+                                Ok(eq) => eq,
+                                Err(e) if kpiv.is_some() && e.to_string().contains("pivot force jumps") => {
+                                    jumps += 1;
+                                    continue;
+                                }
+                                Err(e) => panic!("{what}: {e}"),
+                            };
                             let (fx, fy) = eq.pads.iter().fold((0.0, 0.0), |a, p| (a.0 + p.loads.fx, a.1 + p.loads.fy));
                             assert!((fx + w).hypot(fy) <= 1e-9 * w.max(1.0), "{what}: load residual");
                             let rpiv = m.films[0].pivot_radius();
@@ -89,5 +106,5 @@ fn sweep(pad_counts: &[usize], pivots: &[Option<f64>]) -> usize {
             }
         }
     }
-    cases
+    (cases, jumps)
 }

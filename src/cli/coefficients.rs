@@ -16,7 +16,7 @@ pub struct Args {
     /// Bearing definition (JSON).
     pub config: PathBuf,
     /// Spin speed [rpm] (overrides the file's operating.speed_rpm).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub speed_rpm: Option<f64>,
     /// Static load [N] along the file's load direction (+X if the file has none).
     #[arg(long, conflicts_with = "sommerfeld", allow_negative_numbers = true)]
@@ -25,7 +25,7 @@ pub struct Args {
     #[arg(long, allow_negative_numbers = true)]
     pub sommerfeld: Option<f64>,
     /// Whirl-to-spin frequency ratios Λ; the synchronous ratio 1 is always added.
-    #[arg(long, default_value = "0.25,0.5,1,2")]
+    #[arg(long, default_value = "0.25,0.5,1,2", allow_hyphen_values = true)]
     pub frequency_ratios: String,
     #[arg(long, value_enum, default_value_t = Format::Json)]
     pub format: Format,
@@ -125,6 +125,11 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         (None, None) => file_load,
     };
     let op = OperatingPoint::new(speed_rpm, load)?;
+    if let Some(p) = &a.plot {
+        if p.extension().and_then(|e| e.to_str()).map(|e| e.eq_ignore_ascii_case("svg")) != Some(true) {
+            return Err(InputError::new("--plot", p.display(), "a file name ending in .svg").into());
+        }
+    }
     let mut ratios = parse_list("--frequency-ratios", &a.frequency_ratios)?;
     if !ratios.iter().any(|&r| r == 1.0) {
         ratios.push(1.0);

@@ -1,0 +1,149 @@
+//! The `tiltpad coefficients` command through the real binary: output contracts and exit codes.
+
+mod common;
+
+use std::process::Command;
+
+fn tiltpad(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_tiltpad"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+const FIVE: &str = "examples/five-pad-lbp.json";
+
+#[test]
+fn json_output_follows_the_contract() {
+    let (code, out, err) = tiltpad(&["coefficients", FIVE, "--frequency-ratios", "0.5,2"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let op = &v["operating"];
+    assert_eq!(op["speed_rpm"].as_f64().unwrap().round(), 7000.0);
+    assert_eq!(op["load"][0].as_f64().unwrap(), 10670.0);
+    let w = 10670.0;
+    let s = op["sommerfeld"].as_f64().unwrap();
+    assert!(s > 0.05 && s < 0.2);
+    let eq = &v["equilibrium"];
+    for key in ["x", "y", "eccentricity_ratio", "attitude_angle_deg"] {
+        assert!(eq[key].is_number(), "{key}");
+    }
+    let pads = eq["pads"].as_array().unwrap();
+    assert_eq!(pads.len(), 5);
+    for p in pads {
+        for key in ["pivot_angle_deg", "tilt", "min_film", "max_pressure", "load"] {
+            assert!(p[key].is_number(), "{key}");
+        }
+    }
+    let coefs = v["coefficients"].as_array().unwrap();
+    let ratios: Vec<f64> = coefs.iter().map(|c| c["frequency_ratio"].as_f64().unwrap()).collect();
+    assert_eq!(ratios, vec![0.5, 1.0, 2.0], "the synchronous entry is always present");
+    let omega = 7000.0 * std::f64::consts::PI / 30.0;
+    for c in coefs {
+        for (dim, bar, factor) in [
+            ("stiffness", "stiffness_dimensionless", 112e-6 / w),
+            ("damping", "damping_dimensionless", 112e-6 * omega / w),
+        ] {
+            for r in 0..2 {
+                for k in 0..2 {
+                    let a = c[dim][r][k].as_f64().unwrap();
+                    let b = c[bar][r][k].as_f64().unwrap();
+                    assert!((a * factor - b).abs() <= 1e-9 * b.abs().max(1e-6), "{dim}[{r}][{k}]");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn sommerfeld_option_sets_the_load() {
+    let (code, out, err) = tiltpad(&["coefficients", FIVE, "--sommerfeld", "0.5", "--speed-rpm", "5000"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(common::rel(v["operating"]["sommerfeld"].as_f64().unwrap(), 0.5) < 1e-12);
+    assert_eq!(v["operating"]["speed_rpm"].as_f64().unwrap().round(), 5000.0);
+}
+
+#[test]
+fn csv_and_table_formats() {
+    let (code, out, _) = tiltpad(&["coefficients", FIVE, "--format", "csv", "--frequency-ratios", "0.25,0.5"]);
+    assert_eq!(code, 0);
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(lines[0].starts_with("frequency_ratio,kxx,kxy,kyx,kyy,bxx"));
+    assert_eq!(lines.len(), 4);
+    assert_eq!(lines[1].split(',').count(), 17);
+    let (code, out, _) = tiltpad(&["coefficients", FIVE, "--format", "table"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("e/Cp") && out.contains("kxx"));
+}
+
+#[test]
+fn plot_writes_an_svg() {
+    let path = std::env::temp_dir().join(format!("tiltpad-plot-{}.svg", std::process::id()));
+    let (code, _, err) = tiltpad(&["coefficients", "examples/datum-pad.json", "--plot", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("K(Λ)/K(1)") && svg.contains("kxx") && svg.contains("<polyline"));
+    std::fs::remove_file(path).ok();
+}
+
+#[test]
+fn every_example_runs() {
+    for name in [
+        "datum-pad.json",
+        "five-pad-lbp.json",
+        "four-pad-lop.json",
+        "two-axial-groove.json",
+        "elliptical.json",
+        "five-pad-lbp-flexible.json",
+    ] {
+        let (code, _, err) = tiltpad(&["coefficients", &format!("examples/{name}")]);
+        assert_eq!(code, 0, "{name}: {err}");
+    }
+}
+
+#[test]
+fn bad_input_exits_with_code_2_and_a_clear_message() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["coefficients", "examples/missing.json"], "CONFIG"),
+        (&["coefficients", FIVE, "--frequency-ratios", "0.5,abc"], "--frequency-ratios"),
+        (&["coefficients", FIVE, "--frequency-ratios", "-1"], "--frequency-ratios"),
+        (&["coefficients", FIVE, "--load", "-5"], "--load"),
+        (&["coefficients", FIVE, "--speed-rpm", "NaN"], "--speed-rpm"),
+        (&["coefficients", FIVE, "--speed-rpm", "0"], "--speed-rpm"),
+        (&["coefficients", FIVE, "--sommerfeld", "0"], "--sommerfeld"),
+        (&["coefficients", FIVE, "--load", "1", "--sommerfeld", "1"], "cannot be used with"),
+        (&["coefficients", FIVE, "--format", "xml"], "invalid value"),
+        (&["coefficients", FIVE, "--plot", "out.png"], "--plot"),
+        (&["coefficients"], "CONFIG"),
+    ];
+    for (args, needle) in cases {
+        let (code, out, err) = tiltpad(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?} wrote to stdout");
+    }
+    // A malformed file names the field.
+    let path = std::env::temp_dir().join(format!("tiltpad-bad-{}.json", std::process::id()));
+    let text = std::fs::read_to_string(format!("{}/{FIVE}", env!("CARGO_MANIFEST_DIR")))
+        .unwrap()
+        .replace("\"preload\": 0.27", "\"preload\": 1.5");
+    std::fs::write(&path, text).unwrap();
+    let (code, _, err) = tiltpad(&["coefficients", path.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("pads.preload") && err.contains("1.5") && err.contains("[0, 1)"), "{err}");
+    std::fs::remove_file(path).ok();
+}
+
+#[test]
+fn a_load_the_film_cannot_carry_exits_with_code_1() {
+    let (code, _, err) = tiltpad(&["coefficients", FIVE, "--load", "1e9"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.starts_with("error:"), "{err}");
+}
