@@ -326,6 +326,8 @@ fn solve_pads(
 }
 
 /// One pad's equilibrium (tilt, and pivot deflection if flexible) for a fixed journal position.
+/// Returns the pad motion, its loads, and whether it counts as unloaded: a vanishing load (a pad
+/// at the edge of the zero-load set) has round-off film matrices, so it counts as unloaded too.
 pub fn solve_pad(
     film: &mut PadFilm,
     x: f64,
@@ -335,37 +337,24 @@ pub fn solve_pad(
     branch: Bistable,
     guess: PadMotion,
 ) -> Result<(PadMotion, PadLoads, bool), SolveError> {
-    let (motion, loads, unloaded) = solve_pad_raw(film, x, y, omega, kpiv, branch, guess)?;
-    // A vanishing load (a pad at the edge of the zero-load set) has round-off film matrices:
-    // it counts as unloaded.
+    let pad = *film.pad();
+    let (motion, loads, unloaded) = if pad.fixed {
+        let l = film.solve(&FilmState { x, y, ..Default::default() }, omega)?;
+        (PadMotion::default(), l, !l.loaded)
+    } else {
+        match kpiv {
+            None => {
+                let (tilt, l, u) = solve_tilt(film, x, y, 0.0, omega, branch, guess.tilt)?;
+                (PadMotion { tilt, ..Default::default() }, l, u)
+            }
+            Some(kp) => match flexible_newton(film, x, y, omega, kp, guess) {
+                Some(done) => done,
+                None => solve_flexible(film, x, y, omega, kp, branch, guess)?,
+            },
+        }
+    };
     let negligible = loads.fx.hypot(loads.fy) < film.negligible_load(omega);
     Ok((motion, loads, unloaded || negligible))
-}
-
-fn solve_pad_raw(
-    film: &mut PadFilm,
-    x: f64,
-    y: f64,
-    omega: f64,
-    kpiv: Option<f64>,
-    branch: Bistable,
-    guess: PadMotion,
-) -> Result<(PadMotion, PadLoads, bool), SolveError> {
-    let pad = *film.pad();
-    if pad.fixed {
-        let l = film.solve(&FilmState { x, y, ..Default::default() }, omega)?;
-        return Ok((PadMotion::default(), l, !l.loaded));
-    }
-    match kpiv {
-        None => {
-            let (tilt, l, u) = solve_tilt(film, x, y, 0.0, omega, branch, guess.tilt)?;
-            Ok((PadMotion { tilt, ..Default::default() }, l, u))
-        }
-        Some(kp) => match flexible_newton(film, x, y, omega, kp, guess) {
-            Some(done) => Ok(done),
-            None => solve_flexible(film, x, y, omega, kp, branch, guess),
-        },
-    }
 }
 
 /// Journal displacement along (e_r) and across (e_t) the pad's pivot line.

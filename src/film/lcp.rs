@@ -39,20 +39,28 @@ impl Stencil<'_> {
             for j in 1..=m {
                 let r = i * m + j - 1;
                 let pc = p[r];
-                let pw = if i > 0 { p[r - m] } else { 0.0 };
-                let pe = if i + 1 < n { p[r + m] } else { 0.0 };
-                let ps = if j > 1 { p[r - 1] } else { 0.0 };
-                let pn = if j < m {
-                    p[r + 1]
-                } else if j > 1 {
-                    p[r - 1]
-                } else {
-                    0.0
-                };
+                let [pw, pe, ps, pn] = neighbours(p, n, m, i, j, r);
                 out[r] = (al + ar) * pc - al * pw - ar * pe + cz * (2.0 * pc - ps - pn);
             }
         }
     }
+}
+
+/// Values of p at the west, east, south (edge side) and north (mid-plane side) neighbours of node
+/// r = (i, j): zero on the pad boundary, mirrored at the mid-plane.
+#[inline]
+pub(crate) fn neighbours(p: &[f64], n: usize, m: usize, i: usize, j: usize, r: usize) -> [f64; 4] {
+    let pw = if i > 0 { p[r - m] } else { 0.0 };
+    let pe = if i + 1 < n { p[r + m] } else { 0.0 };
+    let ps = if j > 1 { p[r - 1] } else { 0.0 };
+    let pn = if j < m {
+        p[r + 1]
+    } else if j > 1 {
+        p[r - 1]
+    } else {
+        0.0
+    };
+    [pw, pe, ps, pn]
 }
 
 /// Row scaling that makes the half-domain operator symmetric.
@@ -214,16 +222,7 @@ mod tests {
                 let cz = st.c_node[i] * st.inv_dz2;
                 for j in 1..=m {
                     let r = i * m + j - 1;
-                    let pw = if i > 0 { p[r - m] } else { 0.0 };
-                    let pe = if i + 1 < n { p[r + m] } else { 0.0 };
-                    let ps = if j > 1 { p[r - 1] } else { 0.0 };
-                    let pn = if j < m {
-                        p[r + 1]
-                    } else if j > 1 {
-                        p[r - 1]
-                    } else {
-                        0.0
-                    };
+                    let [pw, pe, ps, pn] = neighbours(&p, n, m, i, j, r);
                     let diag = al + ar + 2.0 * cz;
                     let gs = (b_col[i] + al * pw + ar * pe + cz * (ps + pn)) / diag;
                     let new = (p[r] + 1.6 * (gs - p[r])).max(0.0);
