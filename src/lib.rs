@@ -13,6 +13,23 @@
 //! S = μ N L D (R/Cp)² / W.
 //!
 //! The core does no I/O; the command-line adapter lives in [`cli`].
+//!
+//! ```
+//! use tiltpad::{BearingConfig, BearingModel, OperatingPoint, equilibrium::equilibrium};
+//!
+//! let bearing = BearingConfig::from_json(r#"{
+//!     "journal_diameter": 0.1016, "length": 0.06096, "pad_clearance": 112e-6,
+//!     "pads": { "count": 5, "arc_deg": 60, "pivot_offset": 0.5, "preload": 0.27, "first_pivot_deg": 36 },
+//!     "lubricant": { "viscosity": 0.0067, "density": 860 }
+//! }"#)?.validate()?;
+//! let mut model = BearingModel::new(bearing);
+//! let eq = equilibrium(&mut model, &OperatingPoint::new(7000.0, [10670.0, 0.0])?)?;
+//! // KC-reduced coefficients at half, one and twice the running speed.
+//! let c = eq.coefficients(&model, &[0.5, 1.0, 2.0]);
+//! assert!(c[0].stiffness[(0, 0)] > c[1].stiffness[(0, 0)]); // stiffer below synchronous
+//! assert!(c[0].damping[(0, 0)] < c[1].damping[(0, 0)]);     // less damped below synchronous
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod cli;
 pub mod config;
