@@ -49,6 +49,9 @@ pub struct BearingConfig {
     pub grid: Option<GridConfig>,
     #[serde(default)]
     pub operating: Option<OperatingConfig>,
+    /// Rotor carried by the bearing, for the time domain and `modes`.
+    #[serde(default)]
+    pub rotor: Option<crate::dynamics::RotorConfig>,
 }
 
 /// Either a uniform set of pads or an explicit list.

@@ -33,6 +33,7 @@
 
 pub mod cli;
 pub mod config;
+pub mod dynamics;
 pub mod equilibrium;
 pub mod error;
 pub mod film;

@@ -2,6 +2,7 @@
 
 mod coefficients;
 mod plot;
+mod simulate;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
@@ -24,6 +25,10 @@ struct Cli {
 enum Command {
     /// Static equilibrium and dynamic coefficients (KC-reduced at each frequency, and synchronous).
     Coefficients(coefficients::Args),
+    /// Time-domain simulation (nonlinear, KC or synchronous bearing model) writing CSV.
+    Simulate(simulate::SimulateArgs),
+    /// Damped natural frequencies, log decrements and the cross-coupling stability threshold.
+    Modes(simulate::ModesArgs),
 }
 
 /// Output format of a command.
@@ -73,6 +78,8 @@ where
     };
     let result = match cli.command {
         Command::Coefficients(a) => coefficients::run(&a),
+        Command::Simulate(a) => simulate::simulate(&a),
+        Command::Modes(a) => simulate::modes_cmd(&a),
     };
     match result {
         Ok(()) => 0,

@@ -263,6 +263,12 @@ impl PadFilm {
         1e-9 * self.force_scale * omega.abs() * self.l_over_r
     }
 
+    /// Forget the cavitated set kept as the warm start of the next solve (results do not depend
+    /// on it; the number of active-set steps does, and so can round-off at borderline nodes).
+    pub fn reset_warm_start(&mut self) {
+        self.cavitated.fill(false);
+    }
+
     /// Number of half-pad nodes the last solve found cavitated (Swift–Stieber) or clipped (Gümbel).
     pub fn cavitated_nodes(&self) -> usize {
         self.cavitated.iter().filter(|&&c| c).count()
@@ -422,7 +428,17 @@ impl PadFilm {
                             residual: f64::NAN,
                         })?;
                         self.last_lcp_steps = out.iterations;
-                        Path::ActiveSet
+                        // The path must depend on the final cavitated set only (not on the warm
+                        // start), so that results are bit-identical whatever came before.
+                        if self.cavitated.iter().filter(|&&c| c).count() <= capacitance::MAX_NODES {
+                            self.refresh_free_solution();
+                            match self.solve_capacitance() {
+                                capacitance::Outcome::Converged { .. } => Path::Capacitance,
+                                capacitance::Outcome::TooLarge => Path::ActiveSet,
+                            }
+                        } else {
+                            Path::ActiveSet
+                        }
                     }
                 }
             }
@@ -446,6 +462,20 @@ impl PadFilm {
             _ => self.field.iter().any(|&p| p > 0.0),
         };
         Ok(loads)
+    }
+
+    /// Recompute the full-film modal solution and field (after the banded path overwrote the field).
+    fn refresh_free_solution(&mut self) {
+        let n = self.n;
+        for k in 0..self.m {
+            let bk = self.beta[k];
+            for i in 0..n {
+                self.work_col[i] = bk * self.rhs[i];
+            }
+            let (col, out) = (&self.work_col, &mut self.modes[k * n..(k + 1) * n]);
+            solve_mode(&self.a_face, self.inv_dt2, &self.inv_d[k * n..(k + 1) * n], col, out);
+        }
+        modes_to_field(n, self.m, &self.modes, &self.sines, &mut self.field);
     }
 
     /// LDLᵀ pivots of mode k's tridiagonal matrix for the current film.
@@ -502,6 +532,14 @@ impl PadFilm {
         self.prepare_perturbation();
         for (o, &d) in out.iter_mut().zip(dofs) {
             *o = self.column(true, d);
+        }
+    }
+
+    /// Damping columns `−∂F/∂q̇_b` for the listed DOFs only (the massless-pad constraint needs them).
+    pub fn damping_columns(&mut self, dofs: &[usize], out: &mut [Vector4<f64>]) {
+        self.prepare_perturbation();
+        for (o, &d) in out.iter_mut().zip(dofs) {
+            *o = self.column(false, d);
         }
     }
 

@@ -1,0 +1,260 @@
+//! The time domain against the linear models it must reproduce, and its contracts: the bridge
+//! (small harmonic motion of the nonlinear model = the KC impedance), free decay = the KC
+//! eigenvalue, determinism and state round-trip, a clean stop when the film collapses.
+
+mod common;
+
+use nalgebra::Complex;
+use std::f64::consts::PI;
+use tiltpad::dynamics::linear::{frequency_response, modes};
+use tiltpad::dynamics::*;
+use tiltpad::equilibrium::equilibrium;
+use tiltpad::*;
+
+const RPM: f64 = 7000.0;
+const LOAD: f64 = 10670.0;
+
+fn omega() -> f64 {
+    RPM * PI / 30.0
+}
+
+fn inputs(harmonics: Vec<HarmonicForce>) -> Inputs {
+    Inputs { speed: SpeedProfile::Constant(omega()), static_load: [LOAD, 0.0], external: [0.0, 0.0], harmonics }
+}
+
+fn patched(name: &str, patch: &[(&str, serde_json::Value)]) -> Bearing {
+    let text = std::fs::read_to_string(format!("{}/examples/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for (k, val) in patch {
+        v[*k] = val.clone();
+    }
+    common::bearing(&v.to_string())
+}
+
+/// Steady complex amplitude of the journal's x motion at the forcing frequency, from a
+/// simulation forced along x: settle, then project 4 periods onto cos/sin.
+fn steady_amplitude(b: &Bearing, rotor: Rotor, kind: ModelKind, ratio: f64, amplitude: f64) -> Complex<f64> {
+    let f = ratio * omega() / (2.0 * PI);
+    let h = HarmonicForce { axis: 0, amplitude, frequency: f, phase: 0.0 };
+    let mut sim = Simulation::new(b.clone(), rotor, kind, inputs(vec![h]), Settings::default()).unwrap();
+    let x0 = sim.equilibrium().x;
+    let period = 1.0 / f;
+    for _ in 0..8 {
+        sim.step(period).unwrap();
+    }
+    let samples = 4 * 64;
+    let (mut c, mut s) = (0.0, 0.0);
+    for _ in 0..samples {
+        sim.step(period / 64.0).unwrap();
+        let ph = 2.0 * PI * f * sim.state().time;
+        let x = sim.state().journal[0] - x0;
+        c += x * ph.cos();
+        s += x * ph.sin();
+    }
+    Complex::new(2.0 * c / samples as f64, -2.0 * s / samples as f64)
+}
+
+fn bridge(b: Bearing, rotor: Rotor, label: &str) {
+    let mut m = BearingModel::new(b.clone());
+    let eq = equilibrium(&mut m, &OperatingPoint { omega: omega(), load: [LOAD, 0.0] }).unwrap();
+    let amplitude = 0.01 * LOAD;
+    for ratio in [0.5, 1.0, 2.0] {
+        let force = [Complex::new(amplitude, 0.0), Complex::new(0.0, 0.0)];
+        let kc = frequency_response(&m, &eq, &rotor, ModelKind::Kc, ratio * omega(), force)[0];
+        let sync = frequency_response(&m, &eq, &rotor, ModelKind::Synchronous, ratio * omega(), force)[0];
+        let nonlinear = steady_amplitude(&b, rotor, ModelKind::Nonlinear, ratio, amplitude);
+        let kc_time = steady_amplitude(&b, rotor, ModelKind::Kc, ratio, amplitude);
+        let e_nl = (nonlinear - kc).norm() / kc.norm();
+        let e_kc = (kc_time - kc).norm() / kc.norm();
+        let e_sync = (sync - kc).norm() / kc.norm();
+        println!(
+            "{label} Λ {ratio}: |x| nonlinear {:.4e}, KC {:.4e}, synchronous {:.4e} m; nonlinear vs KC {:.2e}, synchronous vs KC {:.3}",
+            nonlinear.norm(),
+            kc.norm(),
+            sync.norm(),
+            e_nl,
+            e_sync
+        );
+        assert!(e_nl < 0.01, "{label} Λ {ratio}: nonlinear differs from KC by {e_nl:.4}");
+        assert!(e_kc < 1e-3, "{label} Λ {ratio}: the KC time model differs from its impedance by {e_kc:.2e}");
+        if ratio == 1.0 {
+            assert!(e_sync < 1e-9, "synchronous = KC at Λ = 1");
+        } else {
+            // Rigid pivots: 13 % and 27 %; a flexible pivot flattens the dependency (the seed's
+            // conclusion), to ~4 % below synchronous here.
+            assert!(e_sync > 0.02, "{label} Λ {ratio}: synchronous only {e_sync:.4} from KC");
+        }
+    }
+}
+
+#[test]
+fn bridge_nonlinear_equals_kc_for_small_harmonic_motion() {
+    bridge(common::example("five-pad-lbp.json"), Rotor::rigid(100.0), "rigid pivots");
+}
+
+#[test]
+fn bridge_with_flexible_pivots() {
+    // Massless pads on flexible pivots: tilt and pivot deflection are a 2×2 constraint.
+    let b = patched("five-pad-lbp.json", &[("pivot_stiffness", serde_json::json!(1.17e9))]);
+    bridge(b, Rotor::rigid(100.0), "flexible pivots");
+}
+
+#[test]
+#[ignore = "slow (~90 s): the explicit integrator resolves the stiff pad-tilt modes of light pads"]
+fn bridge_with_pad_inertia_and_mass() {
+    // Steel pads: tilt and pivot are dynamic states with inertia and mass.
+    let b = patched(
+        "five-pad-lbp.json",
+        &[
+            ("pivot_stiffness", serde_json::json!(1.17e9)),
+            ("pad_density", serde_json::json!(7850.0)),
+            ("pad_inertia", serde_json::Value::Null),
+        ],
+    );
+    assert!(b.pad_inertia > 0.0 && b.pad_mass > 0.0);
+    bridge(b, Rotor::rigid(100.0), "pad inertia");
+}
+
+#[test]
+fn free_decay_matches_the_kc_eigenvalue() {
+    let b = common::example("five-pad-jeffcott.json");
+    let cfg = tiltpad::config::load_file(std::path::Path::new(&format!(
+        "{}/examples/five-pad-jeffcott.json",
+        env!("CARGO_MANIFEST_DIR")
+    )))
+    .unwrap()
+    .0;
+    let rotor = cfg.rotor.unwrap().validate().unwrap();
+    let mut m = BearingModel::new(b.clone());
+    let eq = equilibrium(&mut m, &OperatingPoint { omega: omega(), load: [LOAD, 0.0] }).unwrap();
+    let kc_modes = modes(&m, &eq, &rotor, ModelKind::Kc, 0.0);
+    let sync_modes = modes(&m, &eq, &rotor, ModelKind::Synchronous, 0.0);
+    let mut sim = Simulation::new(b, rotor, ModelKind::Nonlinear, inputs(vec![]), Settings::default()).unwrap();
+    // Kick the disk along x and record its x motion.
+    let mut st = sim.state().clone();
+    let x0 = st.disk.unwrap()[0];
+    st.disk.as_mut().unwrap()[0] += 2e-6;
+    sim.set_state(st).unwrap();
+    let dt = 1.0 / (70.0 * 80.0);
+    let mut xs = vec![];
+    for _ in 0..(80 * 24) {
+        sim.step(dt).unwrap();
+        xs.push(sim.state().disk.unwrap()[0] - x0);
+    }
+    // Peaks by parabolic interpolation.
+    let mut peaks = vec![];
+    for k in 1..xs.len() - 1 {
+        if xs[k] > xs[k - 1] && xs[k] >= xs[k + 1] && xs[k] > 0.0 {
+            let (a, b2, c) = (xs[k - 1], xs[k], xs[k + 1]);
+            let off = 0.5 * (a - c) / (a - 2.0 * b2 + c);
+            peaks.push(((k as f64 + 1.0 + off) * dt, b2 - 0.25 * (a - c) * off));
+        }
+    }
+    let (first, last) = (peaks[2], peaks[peaks.len() - 1]);
+    let cycles = (peaks.len() - 3) as f64;
+    let frequency = 2.0 * PI * cycles / (last.0 - first.0);
+    let log_dec = (first.1 / last.1).ln() / cycles;
+    // The x mode is the one nearest in frequency.
+    let nearest = |ms: &[tiltpad::dynamics::linear::Mode]| {
+        *ms.iter()
+            .filter(|m| m.frequency > 0.0)
+            .min_by(|a, b| (a.frequency - frequency).abs().total_cmp(&(b.frequency - frequency).abs()))
+            .unwrap()
+    };
+    let kc = nearest(&kc_modes);
+    let sync = nearest(&sync_modes);
+    println!(
+        "free decay: {:.3} Hz, log dec {:.4}; KC {:.3} Hz {:.4}; synchronous {:.3} Hz {:.4}",
+        frequency / (2.0 * PI),
+        log_dec,
+        kc.frequency / (2.0 * PI),
+        kc.log_decrement,
+        sync.frequency / (2.0 * PI),
+        sync.log_decrement
+    );
+    assert!(common::rel(frequency, kc.frequency) < 0.002, "frequency {frequency} vs {}", kc.frequency);
+    assert!(common::rel(log_dec, kc.log_decrement) < 0.05, "log dec {log_dec} vs {}", kc.log_decrement);
+    assert!(
+        common::rel(sync.log_decrement, kc.log_decrement) > 0.15,
+        "the synchronous model's damping must differ clearly here"
+    );
+}
+
+#[test]
+fn state_round_trip_is_bit_identical_and_runs_are_deterministic() {
+    let b = common::example("five-pad-lbp.json");
+    let h = HarmonicForce { axis: 1, amplitude: 300.0, frequency: 45.0, phase: 0.3 };
+    let mut rotor = Rotor::rigid(80.0);
+    rotor.unbalance = 2e-4;
+    let make =
+        || Simulation::new(b.clone(), rotor, ModelKind::Nonlinear, inputs(vec![h]), Settings::default()).unwrap();
+    let run = |sim: &mut Simulation, n: usize| -> Vec<[f64; 4]> {
+        (0..n)
+            .map(|_| {
+                sim.step(2.5e-4).unwrap();
+                sim.state().journal
+            })
+            .collect()
+    };
+    let mut a = make();
+    let whole = run(&mut a, 40);
+    let mut b1 = make();
+    let first = run(&mut b1, 20);
+    let saved = serde_json::to_string(b1.state()).unwrap();
+    let mut b2 = make();
+    b2.set_state(serde_json::from_str(&saved).unwrap()).unwrap();
+    let second = run(&mut b2, 20);
+    let joined: Vec<[f64; 4]> = first.into_iter().chain(second).collect();
+    assert_eq!(whole, joined, "restored run differs");
+    assert_eq!(a.state(), b2.state());
+    let mut c = make();
+    assert_eq!(run(&mut c, 40), whole, "two runs differ");
+}
+
+#[test]
+fn film_collapse_stops_cleanly_and_keeps_the_last_valid_state() {
+    // A sudden load four times the static one on a light rotor: the journal sinks into the film
+    // until the minimum film passes the stated limit (here 15 % of Cp, so that it happens early).
+    let b = common::example("five-pad-lbp.json");
+    let mut inp = inputs(vec![]);
+    inp.external = [4.0 * LOAD, 0.0];
+    let settings = Settings { min_film_fraction: 0.15, ..Settings::default() };
+    let mut sim = Simulation::new(b, Rotor::rigid(50.0), ModelKind::Nonlinear, inp, settings).unwrap();
+    let mut stopped = None;
+    for _ in 0..200 {
+        if let Err(e) = sim.step(1e-4) {
+            stopped = Some(e);
+            break;
+        }
+    }
+    let e = stopped.expect("a fivefold load must close the film past 15 % of Cp");
+    assert!(matches!(e, SimError::Stopped { .. }) && e.to_string().contains("minimum film"), "{e}");
+    let o = sim.outputs();
+    assert!(o.journal.iter().all(|v| v.is_finite()) && o.min_film >= 0.15 * 112e-6, "{o:?}");
+    // Stepping on fails the same way and never leaves the valid range.
+    let before = sim.state().time;
+    assert!(sim.step(1e-4).is_err());
+    let o = sim.outputs();
+    assert!(o.time >= before && o.journal.iter().all(|v| v.is_finite()) && o.min_film >= 0.15 * 112e-6);
+}
+
+#[test]
+fn run_up_from_low_speed_follows_the_profile() {
+    let b = common::example("five-pad-lbp.json");
+    let speed = SpeedProfile::piecewise_rpm(&[(0.0, 500.0), (0.05, 7000.0)]).unwrap();
+    let mut rotor = Rotor::rigid(50.0);
+    rotor.unbalance = 1e-4;
+    let inp = Inputs { speed, static_load: [LOAD, 0.0], external: [0.0, 0.0], harmonics: vec![] };
+    let mut sim = Simulation::new(b, rotor, ModelKind::Nonlinear, inp, Settings::default()).unwrap();
+    let e_start = sim.state().journal[0];
+    for _ in 0..60 {
+        sim.step(1e-3).unwrap();
+    }
+    let o = sim.outputs();
+    assert!((o.speed - omega()).abs() < 1e-9);
+    // The journal rises in its film as the speed grows (lower eccentricity at 7000 rpm).
+    assert!(o.journal[0] < e_start && o.min_film > 10e-6, "x {} from {e_start}", o.journal[0]);
+    // rotor angle = ∫Ω dt = area under the profile
+    let expected = (500.0 + 7000.0) / 2.0 * PI / 30.0 * 0.05 + omega() * 0.01;
+    assert!((sim.state().angle - expected).abs() < 1e-6 * expected);
+}
