@@ -147,3 +147,76 @@ fn a_load_the_film_cannot_carry_exits_with_code_1() {
     assert_eq!(code, 1, "{err}");
     assert!(err.starts_with("error:"), "{err}");
 }
+
+#[test]
+fn simulate_writes_the_csv_contract_and_a_summary() {
+    let path = std::env::temp_dir().join(format!("tiltpad-sim-{}.csv", std::process::id()));
+    let (code, _, err) = tiltpad(&[
+        "simulate",
+        FIVE,
+        "--duration",
+        "0.005",
+        "--output-interval",
+        "0.001",
+        "--unbalance",
+        "1e-4",
+        "--force",
+        "y:200:58.3:30",
+        "--output",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("real-time factor"), "{err}");
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "time,speed_rpm,x,y,vx,vy,fx,fy,pad1_tilt,pad2_tilt,pad3_tilt,pad4_tilt,pad5_tilt,min_film");
+    assert_eq!(lines.len(), 1 + 6);
+    let last: Vec<f64> = lines[6].split(',').map(|v| v.parse().unwrap()).collect();
+    assert!((last[0] - 0.005).abs() < 1e-12 && (last[1] - 7000.0).abs() < 1e-6);
+    assert!(last[6] < -10000.0, "film force carries the load: {}", last[6]);
+    std::fs::remove_file(path).ok();
+    // The linear models run through the same command.
+    for model in ["kc", "synchronous"] {
+        let (code, out, err) =
+            tiltpad(&["simulate", FIVE, "--duration", "0.002", "--output-interval", "0.001", "--model", model]);
+        assert_eq!(code, 0, "{model}: {err}");
+        assert_eq!(out.lines().count(), 4);
+    }
+}
+
+#[test]
+fn simulate_rejects_bad_input_with_code_2() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["simulate", FIVE, "--duration", "-1"], "--duration"),
+        (&["simulate", FIVE, "--duration", "0.01", "--speed-profile", "0:1000,1:2000,0.5:3000"], "increasing"),
+        (&["simulate", FIVE, "--duration", "0.01", "--speed-profile", "0:0,1:2000"], "speed > 0"),
+        (&["simulate", FIVE, "--duration", "0.01", "--model", "magic"], "invalid value"),
+        (&["simulate", FIVE, "--duration", "0.01", "--force", "z:1:2"], "--force"),
+        (&["simulate", FIVE, "--duration", "0.01", "--rotor", "jeffcott"], "rotor.disk_mass"),
+        (&["simulate", FIVE, "--duration", "0.01", "--mass", "-3"], "rotor.mass"),
+        (&["simulate", FIVE, "--duration", "0.01", "--output-interval", "0"], "--output-interval"),
+    ];
+    for (args, needle) in cases {
+        let (code, _, err) = tiltpad(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn modes_reports_both_linear_models_and_thresholds() {
+    let (code, out, err) = tiltpad(&["modes", "examples/five-pad-jeffcott.json", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let models: Vec<&str> = v.as_array().unwrap().iter().map(|m| m["model"].as_str().unwrap()).collect();
+    assert_eq!(models, ["synchronous", "kc"]);
+    for m in v.as_array().unwrap() {
+        let first = &m["modes"][0];
+        // The Jeffcott rotor's first mode sits well below 7000 rpm (116.7 Hz).
+        assert!(first["frequency_hz"].as_f64().unwrap() < 0.8 * 116.7);
+        assert!(m["threshold_cross_coupling"].as_f64().unwrap() > 0.0);
+    }
+    let (code, out, _) = tiltpad(&["modes", "examples/five-pad-jeffcott.json"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("threshold Q") && out.contains("log dec"));
+}
