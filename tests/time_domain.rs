@@ -258,3 +258,83 @@ fn run_up_from_low_speed_follows_the_profile() {
     let expected = (500.0 + 7000.0) / 2.0 * PI / 30.0 * 0.05 + omega() * 0.01;
     assert!((sim.state().angle - expected).abs() < 1e-6 * expected);
 }
+
+fn jeffcott() -> (Bearing, Rotor) {
+    let path = format!("{}/examples/five-pad-jeffcott.json", env!("CARGO_MANIFEST_DIR"));
+    let (cfg, b) = tiltpad::config::load_file(std::path::Path::new(&path)).unwrap();
+    (b, cfg.rotor.unwrap().validate().unwrap())
+}
+
+/// Largest journal whirl radius about its mean over [a, b) of a sampled run.
+fn whirl(samples: &[(f64, [f64; 4])], a: f64, b: f64) -> f64 {
+    let seg: Vec<_> = samples.iter().filter(|s| s.0 >= a && s.0 < b).collect();
+    let (mx, my) = seg.iter().fold((0.0, 0.0), |acc, s| (acc.0 + s.1[0], acc.1 + s.1[1]));
+    let (mx, my) = (mx / seg.len() as f64, my / seg.len() as f64);
+    seg.iter().map(|s| (s.1[0] - mx).hypot(s.1[1] - my)).fold(0.0, f64::max)
+}
+
+#[test]
+#[ignore = "long (~5 min): grows from equilibrium into a limit cycle"]
+fn past_the_kc_threshold_the_nonlinear_model_grows_into_a_limit_cycle() {
+    let (b, mut rotor) = jeffcott();
+    let mut m = BearingModel::new(b.clone());
+    let eq = equilibrium(&mut m, &OperatingPoint { omega: omega(), load: [LOAD, 0.0] }).unwrap();
+    let q_kc = tiltpad::dynamics::linear::threshold(&m, &eq, &rotor, ModelKind::Kc).unwrap();
+    rotor.cross_coupling = 3.0 * q_kc;
+    let clearance = b.clearance;
+    let mut sim = Simulation::new(b, rotor, ModelKind::Nonlinear, inputs(vec![]), Settings::default()).unwrap();
+    let mut samples = vec![];
+    while sim.state().time < 2.2 {
+        sim.step(1e-3).unwrap();
+        samples.push((sim.state().time, sim.state().journal));
+    }
+    let early = whirl(&samples, 0.0, 0.2);
+    let (late1, late2) = (whirl(&samples, 1.8, 2.0), whirl(&samples, 2.0, 2.2));
+    println!(
+        "whirl: {:.3} µm early, {:.2} µm and {:.2} µm late; min film {:.2} µm",
+        early * 1e6,
+        late1 * 1e6,
+        late2 * 1e6,
+        sim.outputs().min_film * 1e6
+    );
+    assert!(late2 > 100.0 * early, "the whirl must grow");
+    assert!((late2 - late1).abs() < 0.1 * late2, "and saturate into a limit cycle");
+    assert!(sim.outputs().min_film > 0.05 * clearance);
+}
+
+#[test]
+#[ignore = "long (~4 min): a run-up through the first critical speed"]
+fn run_up_through_the_critical_speed_peaks_where_modes_puts_it() {
+    let (b, mut rotor) = jeffcott();
+    rotor.unbalance = 2e-4;
+    // Critical speed: where the first natural frequency equals the running speed.
+    let critical = {
+        let mut m = BearingModel::new(b.clone());
+        let w = 4250.0 * PI / 30.0;
+        let eq = equilibrium(&mut m, &OperatingPoint { omega: w, load: [LOAD, 0.0] }).unwrap();
+        modes(&m, &eq, &rotor, ModelKind::Kc, 0.0).iter().find(|m| m.frequency > 0.0).unwrap().frequency * 30.0 / PI
+    };
+    let speed = SpeedProfile::piecewise_rpm(&[(0.0, 2500.0), (4.0, 6000.0)]).unwrap();
+    let inp = Inputs { speed, static_load: [LOAD, 0.0], external: [0.0, 0.0], harmonics: vec![] };
+    let mut sim = Simulation::new(b, rotor, ModelKind::Nonlinear, inp, Settings::default()).unwrap();
+    let mut samples = vec![];
+    while sim.state().time < 4.0 {
+        sim.step(5e-4).unwrap();
+        samples.push((sim.state().time, sim.state().journal));
+    }
+    let rpm = |t: f64| 2500.0 + 3500.0 * t / 4.0;
+    let (mut best, mut best_amp) = (0.0, 0.0);
+    let mut t = 0.05;
+    while t < 3.95 {
+        let a = whirl(&samples, t - 0.025, t + 0.025);
+        if a > best_amp {
+            best_amp = a;
+            best = rpm(t);
+        }
+        t += 0.025;
+    }
+    // A run-up at a finite rate passes the peak late: for Ω̇/ω² ≈ 5e-4 and ζ ≈ 0.003 the lag is
+    // a few per cent.
+    println!("run-up peak {best_amp:.3e} m at {best:.0} rpm; modes: critical at {critical:.0} rpm");
+    assert!(best >= critical && best < 1.06 * critical, "peak at {best:.0} rpm, critical {critical:.0} rpm");
+}
