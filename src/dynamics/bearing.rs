@@ -182,15 +182,10 @@ impl BearingDynamics {
                             break;
                         }
                         if !loads.loaded {
+                            // Nothing to constrain: the massless rates are zero (module docs).
                             rate = PadRates::default();
-                            loads = film.solve(
-                                &FilmState {
-                                    tilt_rate: pad_values(s, y, &rate)[1],
-                                    pivot_rate: pad_values(s, y, &rate)[3],
-                                    ..st
-                                },
-                                omega,
-                            )?;
+                            let v = pad_values(s, y, &rate);
+                            loads = film.solve(&FilmState { tilt_rate: v[1], pivot_rate: v[3], ..st }, omega)?;
                             break;
                         }
                         let kp = params.kpiv.unwrap_or(0.0);
