@@ -289,16 +289,20 @@ fn past_the_kc_threshold_the_nonlinear_model_grows_into_a_limit_cycle() {
         samples.push((sim.state().time, sim.state().journal));
     }
     let early = whirl(&samples, 0.0, 0.2);
+    let (mid1, mid2) = (whirl(&samples, 0.8, 1.0), whirl(&samples, 1.0, 1.2));
     let (late1, late2) = (whirl(&samples, 1.8, 2.0), whirl(&samples, 2.0, 2.2));
     println!(
-        "whirl: {:.3} µm early, {:.2} µm and {:.2} µm late; min film {:.2} µm",
+        "whirl: {:.3} µm early; growth per 0.2 s {:.2}x in the linear phase, {:.3}x at the end ({:.2} -> {:.2} µm); min film {:.2} µm",
         early * 1e6,
+        mid2 / mid1,
+        late2 / late1,
         late1 * 1e6,
         late2 * 1e6,
         sim.outputs().min_film * 1e6
     );
     assert!(late2 > 100.0 * early, "the whirl must grow");
-    assert!((late2 - late1).abs() < 0.1 * late2, "and saturate into a limit cycle");
+    // Saturation: the exponential growth of the linear phase has all but stopped.
+    assert!(mid2 / mid1 > 2.0 && late2 / late1 < 1.2, "growth {:.2}x then {:.3}x", mid2 / mid1, late2 / late1);
     assert!(sim.outputs().min_film > 0.05 * clearance);
 }
 
