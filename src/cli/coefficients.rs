@@ -3,7 +3,7 @@
 use serde::Serialize;
 use std::path::PathBuf;
 
-use super::{Failure, Format, config_path, parse_list};
+use super::{Failure, Format, parse_list};
 use crate::config::{OperatingPoint, load_file};
 use crate::equilibrium::{Equilibrium, equilibrium};
 use crate::error::InputError;
@@ -90,7 +90,7 @@ fn rows(m: &nalgebra::Matrix2<f64>) -> [[f64; 2]; 2] {
 }
 
 pub fn run(a: &Args) -> Result<(), Failure> {
-    let (cfg, bearing) = load_file(config_path(&a.config))?;
+    let (cfg, bearing) = load_file(&a.config)?;
     let file_op = cfg.operating.as_ref();
     let speed_rpm = match (a.speed_rpm, file_op) {
         (Some(r), _) => r,

@@ -6,7 +6,6 @@ mod simulate;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
-use std::path::PathBuf;
 
 use crate::error::{InputError, SolveError};
 
@@ -109,8 +108,4 @@ pub(crate) fn parse_list(field: &str, text: &str) -> Result<Vec<f64>, InputError
             if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(InputError::new(field, v, "finite numbers >= 0")) }
         })
         .collect()
-}
-
-pub(crate) fn config_path(p: &PathBuf) -> &std::path::Path {
-    p.as_path()
 }

@@ -358,12 +358,9 @@ impl PadFilm {
             self.field.fill(0.0);
             self.modes.fill(0.0);
             self.cavitated.fill(true);
+            // Perturbation solves on this path zero every right-hand side entry of a cavitated
+            // node, so they give p′ = 0 without a factorisation.
             self.path = Path::ActiveSet;
-            let st =
-                Stencil { a_face: &self.a_face, c_node: &self.c_node, inv_dt2: self.inv_dt2, inv_dz2: self.inv_dz2 };
-            // The factorisation of an all-cavitated pad is the identity: keep it consistent for
-            // perturbation solves (which then give p′ = 0).
-            self.chol.factor(&st, &self.cavitated);
             self.last_lcp_steps = 0;
             self.solved = true;
             return Ok(PadLoads { min_film, loaded: false, ..Default::default() });
