@@ -14,6 +14,8 @@
 //! to zero (it keeps its tilt until the film picks it up again).
 
 use nalgebra::{Matrix2, Vector4};
+
+use crate::film::PadCoefficients;
 use serde::{Deserialize, Serialize};
 
 use crate::equilibrium::Equilibrium;
@@ -284,6 +286,104 @@ impl BearingDynamics {
             }
         }
     }
+}
+
+impl BearingDynamics {
+    /// `∂(Fx, Fy)/∂(x, y, ẋ, ẏ)` at the given state (see `Simulation::force_jacobian`).
+    pub fn force_jacobian(
+        &mut self,
+        omega: f64,
+        j: &Journal,
+        y: &[f64],
+        rates: &[PadRates],
+    ) -> Result<[[f64; 4]; 2], SolveError> {
+        let mut jac = [[0.0; 4]; 2];
+        let mut add = |c: &PadCoefficients, s: &PadSlots| {
+            let p = pad_jacobian(c, &massless(s));
+            for (r, row) in jac.iter_mut().enumerate() {
+                for (col, v) in row.iter_mut().enumerate() {
+                    *v += p[r][col];
+                }
+            }
+        };
+        match self {
+            BearingDynamics::Nonlinear { model, slots, .. } => {
+                for (k, film) in model.films.iter_mut().enumerate() {
+                    let v = pad_values(&slots[k], y, &rates[k]);
+                    let st = FilmState {
+                        x: j.x,
+                        y: j.y,
+                        vx: j.vx,
+                        vy: j.vy,
+                        tilt: v[0],
+                        tilt_rate: v[1],
+                        pivot: v[2],
+                        pivot_rate: v[3],
+                    };
+                    if film.solve(&st, omega)?.loaded {
+                        add(&film.coefficients(), &slots[k]);
+                    }
+                }
+            }
+            BearingDynamics::Kc { eq, slots, .. } => {
+                for (pad, s) in eq.pads.iter().zip(slots.iter()) {
+                    if !pad.unloaded {
+                        add(&pad.coefficients, s);
+                    }
+                }
+            }
+            BearingDynamics::Synchronous { k, b, .. } => {
+                for r in 0..2 {
+                    for c in 0..2 {
+                        jac[r][c] = -k[(r, c)];
+                        jac[r][c + 2] = -b[(r, c)];
+                    }
+                }
+            }
+        }
+        Ok(jac)
+    }
+}
+
+/// The pad DOFs (2 = tilt, 3 = pivot) whose rates are constrained rather than states.
+fn massless(s: &PadSlots) -> Vec<usize> {
+    let mut z = Vec::new();
+    if s.tilt.is_some() && s.tilt_rate.is_none() {
+        z.push(2);
+    }
+    if s.pivot.is_some() && s.pivot_rate.is_none() {
+        z.push(3);
+    }
+    z
+}
+
+/// One pad's `∂(Fx, Fy)/∂(x, y, ẋ, ẏ)` with the rates `z` solved from their constraints
+/// (moment, or radial force minus pivot spring, = 0; the pivot spring does not depend on the
+/// journal): `−[K|B]_{j,u} + B_{j,z} B_{z,z}⁻¹ [K|B]_{z,u}`.
+fn pad_jacobian(c: &PadCoefficients, z: &[usize]) -> [[f64; 4]; 2] {
+    let col = |row: usize, u: usize| if u < 2 { c.stiffness[(row, u)] } else { c.damping[(row, u - 2)] };
+    let mut out = [[0.0; 4]; 2];
+    for (r, o) in out.iter_mut().enumerate() {
+        for (u, v) in o.iter_mut().enumerate() {
+            *v = -col(r, u);
+        }
+    }
+    let bzz = match z {
+        [] => return out,
+        [a] => nalgebra::DMatrix::from_element(1, 1, c.damping[(*a, *a)]),
+        _ => nalgebra::DMatrix::from_fn(z.len(), z.len(), |i, k| c.damping[(z[i], z[k])]),
+    };
+    let Some(inv) = bzz.try_inverse() else { return out };
+    for (r, o) in out.iter_mut().enumerate() {
+        for (u, v) in o.iter_mut().enumerate() {
+            for (i, &zi) in z.iter().enumerate() {
+                for (k, &zk) in z.iter().enumerate() {
+                    *v += c.damping[(r, zi)] * inv[(i, k)] * col(zk, u);
+                }
+            }
+        }
+    }
+    out
 }
 
 /// Pad-state derivatives from the film moment and radial force.

@@ -6,6 +6,11 @@
 //! then the pad block ([`bearing`]). Journal: `m ẍ = Fx + Wx + F_ext,x (+ ½ k_s (x_d − x))`,
 //! plus unbalance and cross-coupling on the rigid journal; disk: see [`rotor`]. A simulation
 //! starts from the static equilibrium at the initial speed and load.
+//!
+//! A *bearing element* ([`Simulation::bearing_element`]) has no rotor: the caller owns the
+//! journal and sets its position and velocity before each step ([`Simulation::set_journal`]);
+//! within the step the journal moves on at that constant velocity (the first-order hold a
+//! co-simulation master gives), and only the pad DOFs are integrated.
 
 pub mod bearing;
 pub mod integrator;
@@ -186,6 +191,8 @@ pub struct Simulation {
     scale: Vec<f64>,
     integrator: DormandPrince,
     last: BearingOutput,
+    /// The journal is the caller's (a bearing element), not integrated under a rotor.
+    prescribed: bool,
     /// Right-hand-side evaluations so far (for benchmarks and reports).
     pub evaluations: usize,
 }
@@ -273,10 +280,77 @@ impl Simulation {
             scale,
             integrator: DormandPrince::new(n),
             last: BearingOutput::default(),
+            prescribed: false,
             evaluations: 0,
         };
         sim.refresh_outputs(true).map_err(|e| SimError::Stopped { time: 0.0, reason: e.to_string() })?;
         Ok(sim)
+    }
+
+    /// A bearing element for a caller's rotor: the pads start from the static equilibrium under
+    /// `inputs.static_load`, as does the journal until [`set_journal`](Self::set_journal) moves it.
+    pub fn bearing_element(
+        bearing: Bearing,
+        kind: ModelKind,
+        inputs: Inputs,
+        settings: Settings,
+    ) -> Result<Self, SimError> {
+        // The rotor is never used: the journal's acceleration is zero within a step.
+        let mut sim = Simulation::new(bearing, Rotor::rigid(1.0), kind, inputs, settings)?;
+        sim.prescribed = true;
+        Ok(sim)
+    }
+
+    /// True for a [`bearing_element`](Self::bearing_element).
+    pub fn is_bearing_element(&self) -> bool {
+        self.prescribed
+    }
+
+    /// Set the journal position [m] and velocity [m/s] of a bearing element; the outputs are
+    /// re-evaluated (the massless pad rates that the next step starts from are left untouched).
+    pub fn set_journal(&mut self, journal: [f64; 4]) -> Result<(), InputError> {
+        if !self.prescribed {
+            return Err(InputError::new(
+                "journal",
+                "set",
+                "a bearing element (this simulation integrates its journal)",
+            ));
+        }
+        if let Some(i) = journal.iter().position(|v| !v.is_finite()) {
+            let name = ["journal x", "journal y", "journal vx", "journal vy"][i];
+            return Err(InputError::new(name, journal[i], "a finite value"));
+        }
+        let kept = self.state.journal;
+        self.state.journal = journal;
+        if let Err(e) = self.refresh_outputs(false) {
+            self.state.journal = kept;
+            let _ = self.refresh_outputs(false);
+            return Err(InputError::new(
+                "journal",
+                format!("{journal:?}"),
+                format!("a position the film can carry ({e})"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `∂(Fx, Fy)/∂(x, y, ẋ, ẏ)` of the film force on the journal at the current state, pad
+    /// positions held and massless pad rates following their constraints: the instantaneous
+    /// linearisation a co-simulation master couples with (for the linear models it is their
+    /// constant matrix).
+    pub fn force_jacobian(&mut self) -> Result<[[f64; 4]; 2], SolveError> {
+        self.bearing.reset_warm_starts();
+        self.pack();
+        let omega = self.inputs.speed.at(self.state.time).0;
+        let j = self.state.journal;
+        let journal = Journal { x: j[0], y: j[1], vx: j[2], vy: j[3] };
+        let base = if self.rotor.has_disk() { PAD_BASE_JEFFCOTT } else { PAD_BASE_RIGID };
+        let y = &self.y[base..base + self.pad_states];
+        // The massless rates at this state (the kept ones are only the next step's warm start).
+        let mut rates = self.rates.clone();
+        let mut dy = vec![0.0; y.len()];
+        self.bearing.evaluate(omega, &journal, y, &mut dy, &mut rates)?;
+        self.bearing.force_jacobian(omega, &journal, y, &rates)
     }
 
     pub fn kind(&self) -> ModelKind {
@@ -443,6 +517,7 @@ struct RhsContext<'a> {
     rates: &'a mut Vec<PadRates>,
     pad_states: usize,
     min_film: f64,
+    prescribed: bool,
 }
 
 impl<'a> RhsContext<'a> {
@@ -454,6 +529,7 @@ impl<'a> RhsContext<'a> {
             rates: &mut sim.rates,
             pad_states: sim.pad_states,
             min_film: sim.settings.min_film_fraction * sim.clearance,
+            prescribed: sim.prescribed,
         }
     }
 }
@@ -483,6 +559,11 @@ fn rhs(ctx: &mut RhsContext, t: f64, y: &[f64], dy: &mut [f64]) -> Result<Bearin
     dy[0] = omega;
     dy[1] = y[3];
     dy[2] = y[4];
+    if ctx.prescribed {
+        dy[3] = 0.0;
+        dy[4] = 0.0;
+        return Ok(out);
+    }
     match ctx.rotor.kind {
         RotorKind::Rigid { mass } => {
             dy[3] = (out.fx + w[0] + f_ext[0] + fu[0] - q * y[2]) / mass;

@@ -1,0 +1,111 @@
+//! The bearing element (the caller owns the journal) and the force Jacobian a co-simulation master
+//! couples with: the Jacobian against central differences of the forces, on every model; a
+//! bearing element driven along a journal run's trajectory reproduces that run's bearing forces,
+//! converging as the hold interval shrinks.
+
+mod common;
+
+use std::f64::consts::PI;
+use tiltpad::dynamics::*;
+
+const LOAD: f64 = 10670.0;
+
+fn inputs(harmonics: Vec<HarmonicForce>) -> Inputs {
+    Inputs {
+        speed: SpeedProfile::Constant(7000.0 * PI / 30.0),
+        static_load: [LOAD, 0.0],
+        external: [0.0, 0.0],
+        harmonics,
+    }
+}
+
+/// Jacobian of a bearing element at a displaced, moving journal against central differences.
+fn check_jacobian(name: &str, kind: ModelKind) {
+    let b = common::example(name);
+    let cp = b.clearance;
+    let mut sim = Simulation::bearing_element(b, kind, inputs(vec![]), Settings::default()).unwrap();
+    let omega = 7000.0 * PI / 30.0;
+    let eq = sim.equilibrium().clone();
+    let j0 = [eq.x + 0.03 * cp, eq.y - 0.02 * cp, 0.01 * cp * omega, 0.015 * cp * omega];
+    sim.set_journal(j0).unwrap();
+    let jac = sim.force_jacobian().unwrap();
+    let steps = [1e-5 * cp, 1e-5 * cp, 1e-5 * cp * omega, 1e-5 * cp * omega];
+    let mut worst: f64 = 0.0;
+    for u in 0..4 {
+        let mut f = [[0.0; 2]; 2];
+        for (side, sign) in [1.0, -1.0].iter().enumerate() {
+            let mut j = j0;
+            j[u] += sign * steps[u];
+            sim.set_journal(j).unwrap();
+            f[side] = sim.outputs().force;
+        }
+        for r in 0..2 {
+            let fd = (f[0][r] - f[1][r]) / (2.0 * steps[u]);
+            // Scale: the largest entry of the same block (stiffness or damping).
+            let block = if u < 2 { 0 } else { 2 };
+            let scale = (0..2)
+                .flat_map(|rr| (block..block + 2).map(move |c| (rr, c)))
+                .map(|(rr, c)| jac[rr][c].abs())
+                .fold(0.0, f64::max);
+            worst = worst.max((jac[r][u] - fd).abs() / scale);
+        }
+    }
+    println!("{name} {kind:?}: Jacobian vs central differences, worst {worst:.2e} of the block's largest entry");
+    assert!(worst < 1e-6, "{name} {kind:?}: {worst:e}");
+}
+
+#[test]
+fn force_jacobian_equals_central_differences() {
+    for kind in [ModelKind::Kc, ModelKind::Synchronous, ModelKind::Nonlinear] {
+        check_jacobian("five-pad-lbp.json", kind);
+    }
+    check_jacobian("five-pad-lbp-flexible.json", ModelKind::Nonlinear);
+    check_jacobian("five-pad-lbp-flexible.json", ModelKind::Kc);
+}
+
+#[test]
+fn bearing_element_at_the_equilibrium_carries_the_static_load() {
+    let b = common::example("five-pad-lbp.json");
+    let mut sim = Simulation::bearing_element(b, ModelKind::Nonlinear, inputs(vec![]), Settings::default()).unwrap();
+    for _ in 0..10 {
+        sim.step(1e-3).unwrap();
+    }
+    let f = sim.outputs().force;
+    println!("force after 10 ms at the equilibrium: {f:?}");
+    assert!((f[0] + LOAD).abs() < 1e-6 * LOAD && f[1].abs() < 1e-6 * LOAD, "{f:?}");
+}
+
+/// Largest bearing-force difference (relative to the load) between a journal run and a bearing
+/// element that is given the run's journal state every `hold` seconds.
+fn replay_error(hold: f64) -> f64 {
+    let b = common::example("five-pad-lbp.json");
+    let h = HarmonicForce { axis: 1, amplitude: 1500.0, frequency: 90.0, phase: 0.0 };
+    let mut journal_run =
+        Simulation::new(b.clone(), Rotor::rigid(50.0), ModelKind::Nonlinear, inputs(vec![h]), Settings::default())
+            .unwrap();
+    let mut element =
+        Simulation::bearing_element(b, ModelKind::Nonlinear, inputs(vec![]), Settings::default()).unwrap();
+    let n = (0.01 / hold).round() as usize;
+    let mut worst: f64 = 0.0;
+    for _ in 0..n {
+        element.set_journal(journal_run.state().journal).unwrap();
+        journal_run.step(hold).unwrap();
+        element.step(hold).unwrap();
+        element.set_journal(journal_run.state().journal).unwrap();
+        let (a, e) = (journal_run.outputs().force, element.outputs().force);
+        worst = worst.max((a[0] - e[0]).hypot(a[1] - e[1]) / LOAD);
+    }
+    worst
+}
+
+#[test]
+fn bearing_element_replays_a_journal_run_and_converges_with_the_hold_interval() {
+    let coarse = replay_error(2e-4);
+    let fine = replay_error(1e-4);
+    println!(
+        "bearing element vs journal run: force difference {coarse:.3e} (hold 0.2 ms), {fine:.3e} (0.1 ms) of the load"
+    );
+    // The pad tilts lag by O(hold) under the held velocity: at least first order.
+    assert!(fine < 0.6 * coarse, "no convergence: {coarse:e} -> {fine:e}");
+    assert!(fine < 1e-2, "{fine:e}");
+}
