@@ -1,6 +1,7 @@
 //! Command-line adapter: parses arguments, reads files, formats results. The only module with I/O.
 
 mod coefficients;
+mod fmu;
 mod plot;
 mod simulate;
 
@@ -28,6 +29,8 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Damped natural frequencies, log decrements and the cross-coupling stability threshold.
     Modes(simulate::ModesArgs),
+    /// Package the time-domain model as an FMI 2.0 or 3.0 co-simulation FMU.
+    Fmu(fmu::Args),
 }
 
 /// Output format of a command.
@@ -79,6 +82,7 @@ where
         Command::Coefficients(a) => coefficients::run(&a),
         Command::Simulate(a) => simulate::simulate(&a),
         Command::Modes(a) => simulate::modes_cmd(&a),
+        Command::Fmu(a) => fmu::run(&a),
     };
     match result {
         Ok(()) => 0,

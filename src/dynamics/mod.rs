@@ -334,6 +334,12 @@ impl Simulation {
         Ok(())
     }
 
+    /// Re-evaluate the outputs after [`inputs`](Self::inputs) changed (the massless pad rates
+    /// that the next step starts from are left untouched).
+    pub fn reevaluate(&mut self) -> Result<(), SolveError> {
+        self.refresh_outputs(false)
+    }
+
     /// `∂(Fx, Fy)/∂(x, y, ẋ, ẏ)` of the film force on the journal at the current state, pad
     /// positions held and massless pad rates following their constraints: the instantaneous
     /// linearisation a co-simulation master couples with (for the linear models it is their

@@ -1,0 +1,275 @@
+//! modelDescription.xml (FMI 2.0 and 3.0) and documentation/index.html, generated from the
+//! variable table.
+
+use std::fmt::Write;
+
+use crate::instance::LOG_CATEGORIES;
+use crate::variables::{Causality, Coupling, Setup, Type, UNITS, Variable, Version, dependencies, table};
+
+/// The modelIdentifier: the binary is `binaries/<platform>/tiltpad.so`.
+pub const MODEL_IDENTIFIER: &str = "tiltpad";
+/// DefaultExperiment: 0.1 s in steps of 0.1 ms (the CLI's default output interval).
+pub const DEFAULT_STOP: f64 = 0.1;
+pub const DEFAULT_STEP: f64 = 1e-4;
+
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn num(v: f64) -> String {
+    format!("{v:?}")
+}
+
+fn model_name(setup: &Setup, bearing_name: &str) -> String {
+    format!("tiltpad {} FMU: {bearing_name}", setup.coupling.name())
+}
+
+fn description_text(setup: &Setup) -> &'static str {
+    match setup.coupling {
+        Coupling::Journal => {
+            "Tilting-pad journal bearing with its journal: the FMU integrates a rigid journal mass on the nonlinear bearing (Reynolds equation of every pad solved at every evaluation) and the pad tilts"
+        }
+        Coupling::Bearing => {
+            "Tilting-pad journal bearing element: the host gives the journal position and velocity, the FMU integrates the pad tilts and returns the film force"
+        }
+    }
+}
+
+fn units_xml(out: &mut String) {
+    out.push_str("  <UnitDefinitions>\n");
+    for (name, exps, displays) in UNITS {
+        let _ = write!(out, "    <Unit name=\"{}\">\n      <BaseUnit", escape(name));
+        for (k, label) in ["kg", "m", "s", "rad"].iter().enumerate() {
+            if exps[k] != 0 {
+                let _ = write!(out, " {label}=\"{}\"", exps[k]);
+            }
+        }
+        out.push_str("/>\n");
+        for (d, f) in displays.iter() {
+            let _ = writeln!(out, "      <DisplayUnit name=\"{}\" factor=\"{}\"/>", escape(d), num(*f));
+        }
+        out.push_str("    </Unit>\n");
+    }
+    out.push_str("  </UnitDefinitions>\n");
+}
+
+fn categories_xml(out: &mut String) {
+    out.push_str("  <LogCategories>\n");
+    for (n, d) in LOG_CATEGORIES {
+        let _ = writeln!(out, "    <Category name=\"{n}\" description=\"{}\"/>", escape(d));
+    }
+    out.push_str("  </LogCategories>\n");
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Independent => "independent",
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+    }
+}
+
+/// causality, variability and initial attributes.
+fn kind_attributes(v: &Variable, version: Version) -> String {
+    let (var, init) = match v.causality {
+        Causality::Independent => ("continuous", None),
+        Causality::Parameter => ("fixed", Some("exact")),
+        Causality::Input => (if v.ty == Type::Int { "discrete" } else { "continuous" }, None),
+        Causality::Output => ("continuous", Some("calculated")),
+    };
+    let _ = version;
+    let mut s = format!("causality=\"{}\" variability=\"{var}\"", causality(v.causality));
+    if let Some(i) = init {
+        let _ = write!(s, " initial=\"{i}\"");
+    }
+    s
+}
+
+fn type_attributes(v: &Variable) -> String {
+    let mut s = String::new();
+    if let Some(x) = v.start {
+        let text = if v.ty == Type::Int { format!("{}", x as i64) } else { num(x) };
+        let _ = write!(s, " start=\"{text}\"");
+    }
+    if let Some(u) = v.unit {
+        let _ = write!(s, " unit=\"{u}\"");
+    }
+    if let Some(d) = v.display_unit {
+        let _ = write!(s, " displayUnit=\"{d}\"");
+    }
+    if v.ty == Type::Int {
+        s.push_str(" min=\"1\" max=\"3\"");
+    }
+    s
+}
+
+/// The generated modelDescription.xml.
+pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> String {
+    let vars = table(setup);
+    let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let tool = format!("tiltpad {}", env!("CARGO_PKG_VERSION"));
+    let name = escape(&model_name(setup, bearing_name));
+    let desc = escape(description_text(setup));
+    match setup.version {
+        Version::Fmi2 => {
+            let _ = writeln!(
+                out,
+                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{name}\" guid=\"{guid}\" description=\"{desc}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">"
+            );
+            let _ = writeln!(
+                out,
+                "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>"
+            );
+        }
+        Version::Fmi3 => {
+            let _ = writeln!(
+                out,
+                "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{name}\" instantiationToken=\"{guid}\" description=\"{desc}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\">"
+            );
+            let _ = writeln!(
+                out,
+                "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"false\" providesPerElementDependencies=\"false\" canHandleVariableCommunicationStepSize=\"true\" maxOutputDerivativeOrder=\"0\" providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\" providesEvaluateDiscreteStates=\"false\"/>"
+            );
+        }
+    }
+    units_xml(&mut out);
+    categories_xml(&mut out);
+    let _ = writeln!(
+        out,
+        "  <DefaultExperiment startTime=\"0.0\" stopTime=\"{}\" stepSize=\"{}\"/>",
+        num(DEFAULT_STOP),
+        num(DEFAULT_STEP)
+    );
+    out.push_str("  <ModelVariables>\n");
+    for v in &vars {
+        let kind = kind_attributes(v, setup.version);
+        let d = escape(&v.description);
+        let t = type_attributes(v);
+        match setup.version {
+            Version::Fmi2 => {
+                let ty = if v.ty == Type::Int { "Integer" } else { "Real" };
+                let _ = writeln!(
+                    out,
+                    "    <ScalarVariable name=\"{}\" valueReference=\"{}\" {kind} description=\"{d}\">\n      <{ty}{t}/>\n    </ScalarVariable>",
+                    escape(&v.name),
+                    v.vr
+                );
+            }
+            Version::Fmi3 => {
+                let ty = if v.ty == Type::Int { "Int32" } else { "Float64" };
+                let head = format!(
+                    "    <{ty} name=\"{}\" valueReference=\"{}\" {kind} description=\"{d}\"{t}",
+                    escape(&v.name),
+                    v.vr
+                );
+                if v.per_pad() {
+                    let _ = writeln!(out, "{head}>\n      <Dimension start=\"{}\"/>\n    </{ty}>", v.count);
+                } else {
+                    let _ = writeln!(out, "{head}/>");
+                }
+            }
+        }
+    }
+    out.push_str("  </ModelVariables>\n  <ModelStructure>\n");
+    let outputs: Vec<(usize, &Variable)> =
+        vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
+    let deps_of = |v: &Variable| -> Vec<String> {
+        let d = dependencies(setup, v.field);
+        vars.iter()
+            .enumerate()
+            .filter(|(_, w)| w.causality == Causality::Input && d.contains(&w.field))
+            .map(|(i, w)| if setup.version == Version::Fmi2 { (i + 1).to_string() } else { w.vr.to_string() })
+            .collect()
+    };
+    match setup.version {
+        Version::Fmi2 => {
+            out.push_str("    <Outputs>\n");
+            for (i, v) in &outputs {
+                let d = deps_of(v);
+                let kinds = vec!["dependent"; d.len()].join(" ");
+                let _ = writeln!(
+                    out,
+                    "      <Unknown index=\"{}\" dependencies=\"{}\" dependenciesKind=\"{kinds}\"/>",
+                    i + 1,
+                    d.join(" ")
+                );
+            }
+            out.push_str("    </Outputs>\n    <InitialUnknowns>\n");
+            for (i, _) in &outputs {
+                let _ = writeln!(out, "      <Unknown index=\"{}\"/>", i + 1);
+            }
+            out.push_str("    </InitialUnknowns>\n");
+        }
+        Version::Fmi3 => {
+            for (_, v) in &outputs {
+                let d = deps_of(v);
+                let kinds = vec!["dependent"; d.len()].join(" ");
+                let _ = writeln!(
+                    out,
+                    "    <Output valueReference=\"{}\" dependencies=\"{}\" dependenciesKind=\"{kinds}\"/>",
+                    v.vr,
+                    d.join(" ")
+                );
+            }
+            for (_, v) in &outputs {
+                let _ = writeln!(out, "    <InitialUnknown valueReference=\"{}\"/>", v.vr);
+            }
+        }
+    }
+    out.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
+    out
+}
+
+/// documentation/index.html: the variables and the assumptions a user must know.
+pub fn documentation(setup: &Setup, guid: &str, bearing_name: &str) -> String {
+    let vars = table(setup);
+    let mut h = String::new();
+    let title = escape(&model_name(setup, bearing_name));
+    let version = if setup.version == Version::Fmi2 { "2.0" } else { "3.0" };
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{title}</title>\
+         <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}</style></head><body>\n\
+         <h1>{title}</h1>\n<p>FMI {version} co-simulation, {} pads, GUID {guid}. Generated by tiltpad {}.</p>\n<p>{}.</p>\n",
+        setup.pads,
+        env!("CARGO_PKG_VERSION"),
+        escape(description_text(setup))
+    );
+    h.push_str("<h2>Variables</h2>\n<table><tr><th>name</th><th>vr</th><th>causality</th><th>unit</th><th>start</th><th>description</th></tr>\n");
+    for v in &vars {
+        let start = v.start.map_or(String::new(), num);
+        let dims = if v.count > 1 { format!("[{}]", v.count) } else { String::new() };
+        let _ = writeln!(
+            h,
+            "<tr><td>{}{dims}</td><td>{}</td><td>{}</td><td>{}</td><td>{start}</td><td>{}</td></tr>",
+            escape(&v.name),
+            v.vr,
+            causality(v.causality),
+            v.unit.unwrap_or("1"),
+            escape(&v.description)
+        );
+    }
+    h.push_str("</table>\n<h2>Assumptions</h2>\n<ul>\n");
+    let mut items = vec![
+        "Units are SI (REP 103 style frame: x, y in the bearing's frame, angles in radians); display units (rpm, um, kN, MPa) are for the host's display only.",
+        "Inputs are held constant over a communication step (canInterpolateInputs = false). The shaft speed is integrated into the rotor angle, which places the unbalance.",
+        "Inside a step, an adaptive Dormand-Prince 5(4) integrator lands exactly on the communication point; any step size is accepted (variable communication steps).",
+        "At initialisation the journal and pads start from the static equilibrium under static_load at the start speed.",
+        "Massless pads are constraints (moment = 0, pivot force = spring force) solved at every evaluation; pad tilts are states.",
+        "When the minimum film falls below min_film_fraction of the clearance, or the solution diverges, the step returns Discard, the FMU asks to terminate (FMI 2: fmi2Terminated; FMI 3: terminateSimulation) and keeps its last good state (lastSuccessfulTime).",
+        "FMU state get/set/serialise captures everything that shapes the future (states, integrator step, inputs, parameters, time): a rollback reproduces the run bit for bit.",
+        "Directional derivatives: the film force with respect to journal position and velocity is the core's linearisation (pad film matrices with the massless pad constraints condensed); other direct dependencies (on the speed) by central differences.",
+        "The bearing file used is resources/bearing.json; the parameters viscosity and pivot_stiffness override it.",
+    ];
+    if setup.coupling == Coupling::Bearing {
+        items.push("Bearing FMU: within a step the journal moves on at the velocity given at its start (first-order hold); the journal inputs start at the static equilibrium of the file's operating point.");
+    } else {
+        items.push("Journal FMU: the journal is a rigid mass (journal_mass) carrying the static load, the external force, the unbalance and the cross-coupled stiffness.");
+    }
+    for i in items {
+        let _ = writeln!(h, "<li>{}</li>", escape(i));
+    }
+    h.push_str("</ul>\n</body></html>\n");
+    h
+}

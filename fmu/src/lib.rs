@@ -1,0 +1,65 @@
+//! tiltpad as an FMI co-simulation FMU (FMI 2.0 and 3.0 from one binary).
+//!
+//! - [`variables`]: the one table everything is generated from;
+//! - [`model`]: parameters, inputs and the core's `Simulation`;
+//! - [`instance`]: the shared FMI layer (state machine, logging, guards);
+//! - `fmi2`, `fmi3`: the exported C functions, thin translations to [`instance`];
+//! - [`description`], [`package`], [`setup`]: modelDescription.xml, documentation, the archive.
+//!
+//! Besides the `fmi2*` and `fmi3*` functions the library exports one function of its own,
+//! [`tiltpad_fmu_package`], which `tiltpad fmu` calls, so that the XML in an archive always comes
+//! from the very binary packed beside it.
+
+pub mod description;
+pub mod fmi2;
+pub mod fmi3;
+pub mod instance;
+pub mod model;
+pub mod package;
+pub mod setup;
+pub mod variables;
+
+use std::ffi::{c_char, c_int};
+
+use serde::Deserialize;
+use variables::{Coupling, Version};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PackageRequest {
+    config: std::path::PathBuf,
+    coupling: Coupling,
+    fmi_version: Version,
+    out: std::path::PathBuf,
+    library: std::path::PathBuf,
+}
+
+/// Package an FMU. `request` is JSON `{"config", "coupling", "fmi_version", "out", "library"}`;
+/// a message (the GUID, or the error) is written to `message` (NUL-terminated, at most `capacity`
+/// bytes). Returns 0 on success, 2 for bad input, 1 for other failures.
+///
+/// # Safety
+/// `request` is a NUL-terminated string; `message` has room for `capacity` bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn tiltpad_fmu_package(request: *const c_char, message: *mut c_char, capacity: usize) -> c_int {
+    let result = std::panic::catch_unwind(|| -> Result<String, (c_int, String)> {
+        let text = unsafe { instance::c_str(request) }.ok_or((2, "request is NULL or not UTF-8".to_string()))?;
+        let r: PackageRequest = serde_json::from_str(text).map_err(|e| (2, format!("bad request: {e}")))?;
+        package::write_fmu(&r.config, r.coupling, r.fmi_version, &r.out, &r.library).map_err(|e| (2, e))
+    });
+    let (code, msg) = match result {
+        Ok(Ok(guid)) => (0, guid),
+        Ok(Err((c, m))) => (c, m),
+        Err(_) => (1, "internal error while packaging".to_string()),
+    };
+    if !message.is_null() && capacity > 0 {
+        let bytes = msg.as_bytes();
+        let n = bytes.len().min(capacity - 1);
+        // SAFETY: the caller gave `capacity` writable bytes.
+        unsafe {
+            std::ptr::copy_nonoverlapping(bytes.as_ptr(), message as *mut u8, n);
+            *message.add(n) = 0;
+        }
+    }
+    code
+}

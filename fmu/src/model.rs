@@ -1,0 +1,342 @@
+//! The model behind the FMI layer: parameter and input values, the [`Simulation`] they drive,
+//! snapshots for rollback, and directional derivatives. Knows nothing of the C ABI.
+
+use serde::{Deserialize, Serialize};
+use tiltpad::config::BearingConfig;
+use tiltpad::dynamics::{Inputs, ModelKind, Rotor, RotorKind, Settings, SimError, SimState, Simulation, SpeedProfile};
+use tiltpad::error::InputError;
+
+use crate::variables::{Coupling, Field, Setup, dependencies};
+
+/// Parameter values (fixed after initialisation).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    pub static_load: [f64; 2],
+    pub journal_mass: f64,
+    pub unbalance: f64,
+    pub cross_coupling: f64,
+    pub viscosity: f64,
+    pub pivot_stiffness: f64,
+    pub model: i32,
+    pub relative_tolerance: f64,
+    pub min_film_fraction: f64,
+}
+
+/// Input values as last set by the host.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct InputValues {
+    pub speed: f64,
+    pub external: [f64; 2],
+    pub journal: [f64; 4],
+}
+
+/// Everything that shapes the future of an instance (FMU state).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    pub params: Params,
+    pub inputs: InputValues,
+    pub state: SimState,
+    /// Inputs set since the simulation last saw them.
+    pub pending: bool,
+}
+
+/// Why a step did not complete.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepStop {
+    /// Bad input: nothing was integrated.
+    Input(String),
+    /// The physics left its valid range; the model keeps the state at `time` (simulation time).
+    Stopped { time: f64, reason: String },
+}
+
+pub struct Model {
+    pub setup: Setup,
+    config: BearingConfig,
+    clearance: f64,
+    pub params: Params,
+    pub inputs: InputValues,
+    /// A tolerance given by the host (SetupExperiment / EnterInitializationMode).
+    pub host_tolerance: Option<f64>,
+    sim: Option<Simulation>,
+    pending: bool,
+}
+
+fn err(field: &str, value: impl std::fmt::Display, allowed: &str) -> String {
+    InputError::new(field, value, allowed).to_string()
+}
+
+impl Model {
+    pub fn new(setup: Setup, config: BearingConfig) -> Self {
+        let s = setup.starts;
+        let params = Params {
+            static_load: s.static_load,
+            journal_mass: s.journal_mass,
+            unbalance: s.unbalance,
+            cross_coupling: s.cross_coupling,
+            viscosity: s.viscosity,
+            pivot_stiffness: s.pivot_stiffness,
+            model: 1,
+            relative_tolerance: 1e-6,
+            min_film_fraction: 0.02,
+        };
+        let inputs =
+            InputValues { speed: s.speed, external: [0.0; 2], journal: [s.journal[0], s.journal[1], 0.0, 0.0] };
+        let clearance = config.pad_clearance;
+        Model { setup, config, clearance, params, inputs, host_tolerance: None, sim: None, pending: false }
+    }
+
+    /// Back to the start values (FMI Reset).
+    pub fn reset(&mut self) {
+        *self = Model::new(self.setup.clone(), self.config.clone());
+    }
+
+    /// True once the simulation exists (outputs and state are available).
+    pub fn initialized(&self) -> bool {
+        self.sim.is_some()
+    }
+
+    /// Drop the simulation (parameters changed, or Reset).
+    pub fn discard_simulation(&mut self) {
+        self.sim = None;
+    }
+
+    pub fn get(&mut self, field: Field, pad: usize) -> Result<f64, String> {
+        use Field::*;
+        let p = &self.params;
+        let i = &self.inputs;
+        Ok(match field {
+            Time => self.sim.as_ref().map_or(0.0, |s| s.state().time),
+            StaticLoadX => p.static_load[0],
+            StaticLoadY => p.static_load[1],
+            JournalMass => p.journal_mass,
+            Unbalance => p.unbalance,
+            CrossCoupling => p.cross_coupling,
+            Viscosity => p.viscosity,
+            PivotStiffness => p.pivot_stiffness,
+            Model => p.model as f64,
+            RelativeTolerance => p.relative_tolerance,
+            MinFilmFraction => p.min_film_fraction,
+            Speed => i.speed,
+            ExternalForceX => i.external[0],
+            ExternalForceY => i.external[1],
+            JournalX | JournalY | JournalVx | JournalVy if self.setup.coupling == Coupling::Bearing => {
+                i.journal[field as usize - JournalX as usize]
+            }
+            _ => {
+                let sim = self.simulation()?;
+                let o = sim.outputs();
+                match field {
+                    JournalX => o.journal[0],
+                    JournalY => o.journal[1],
+                    JournalVx => o.journal[2],
+                    JournalVy => o.journal[3],
+                    BearingForceX => o.force[0],
+                    BearingForceY => o.force[1],
+                    PadTilt => o.pads[pad].tilt,
+                    PadPivot => o.pads[pad].pivot,
+                    MinFilm => o.min_film,
+                    MaxPressure => o.max_pressure,
+                    _ => unreachable!("parameters and inputs are handled above"),
+                }
+            }
+        })
+    }
+
+    /// Set a parameter or input. Parameters drop the simulation (it is rebuilt from them).
+    pub fn set(&mut self, field: Field, name: &str, value: f64) -> Result<(), String> {
+        use Field::*;
+        if !value.is_finite() {
+            return Err(err(name, value, "a finite number"));
+        }
+        let p = &mut self.params;
+        match field {
+            StaticLoadX => p.static_load[0] = value,
+            StaticLoadY => p.static_load[1] = value,
+            JournalMass => p.journal_mass = positive(name, value)?,
+            Unbalance => p.unbalance = non_negative(name, value)?,
+            CrossCoupling => p.cross_coupling = value,
+            Viscosity => p.viscosity = positive(name, value)?,
+            PivotStiffness => p.pivot_stiffness = non_negative(name, value)?,
+            Model => {
+                if ![1.0, 2.0, 3.0].contains(&value) {
+                    return Err(err(name, value, "1 (nonlinear), 2 (KC) or 3 (synchronous)"));
+                }
+                p.model = value as i32;
+            }
+            RelativeTolerance => {
+                if !(value > 0.0 && value < 0.1) {
+                    return Err(err(name, value, "(0, 0.1)"));
+                }
+                p.relative_tolerance = value;
+            }
+            MinFilmFraction => {
+                if !(value > 0.0 && value < 1.0) {
+                    return Err(err(name, value, "(0, 1): a fraction of the pad clearance"));
+                }
+                p.min_film_fraction = value;
+            }
+            Speed => {
+                self.inputs.speed = non_negative(name, value)?;
+                self.pending = true;
+                return Ok(());
+            }
+            ExternalForceX | ExternalForceY => {
+                self.inputs.external[field as usize - ExternalForceX as usize] = value;
+                self.pending = true;
+                return Ok(());
+            }
+            JournalX | JournalY | JournalVx | JournalVy => {
+                self.inputs.journal[field as usize - JournalX as usize] = value;
+                self.pending = true;
+                return Ok(());
+            }
+            _ => return Err(format!("{name} is an output and cannot be set")),
+        }
+        self.sim = None;
+        Ok(())
+    }
+
+    /// The simulation, built from the parameters if it does not exist yet, with the inputs applied.
+    pub fn simulation(&mut self) -> Result<&mut Simulation, String> {
+        if self.sim.is_none() {
+            self.sim = Some(self.build()?);
+            self.pending = true;
+        }
+        if self.pending {
+            self.apply_inputs()?;
+        }
+        Ok(self.sim.as_mut().expect("built above"))
+    }
+
+    fn build(&self) -> Result<Simulation, String> {
+        let p = &self.params;
+        let mut cfg = self.config.clone();
+        cfg.lubricant.viscosity = p.viscosity;
+        cfg.pivot_stiffness = (p.pivot_stiffness > 0.0).then_some(p.pivot_stiffness);
+        let bearing = cfg.validate().map_err(|e| format!("the bearing with these parameters is invalid: {e}"))?;
+        let kind = match p.model {
+            1 => ModelKind::Nonlinear,
+            2 => ModelKind::Kc,
+            _ => ModelKind::Synchronous,
+        };
+        let speed = self.inputs.speed;
+        if !(speed > 0.0) {
+            return Err(err("speed", speed, "a speed > 0 rad/s at the start (the film carries no load at rest)"));
+        }
+        let inputs = Inputs {
+            speed: SpeedProfile::Constant(speed),
+            static_load: p.static_load,
+            external: self.inputs.external,
+            harmonics: vec![],
+        };
+        let mut settings = Settings::default();
+        settings.tolerances.rtol = self.host_tolerance.unwrap_or(p.relative_tolerance);
+        settings.min_film_fraction = p.min_film_fraction;
+        let sim = match self.setup.coupling {
+            Coupling::Journal => {
+                let rotor = Rotor {
+                    kind: RotorKind::Rigid { mass: p.journal_mass },
+                    unbalance: p.unbalance,
+                    cross_coupling: p.cross_coupling,
+                };
+                Simulation::new(bearing, rotor, kind, inputs, settings)
+            }
+            Coupling::Bearing => Simulation::bearing_element(bearing, kind, inputs, settings),
+        };
+        sim.map_err(|e| e.to_string())
+    }
+
+    /// Hand the inputs to the simulation and re-evaluate its outputs.
+    fn apply_inputs(&mut self) -> Result<(), String> {
+        let i = self.inputs;
+        let sim = self.sim.as_mut().ok_or("no simulation")?;
+        sim.inputs.speed = SpeedProfile::Constant(i.speed);
+        sim.inputs.external = i.external;
+        let result = if sim.is_bearing_element() {
+            sim.set_journal(i.journal).map_err(|e| e.to_string())
+        } else {
+            sim.reevaluate().map_err(|e| e.to_string())
+        };
+        // Even a failed re-evaluation has consumed the inputs (the step reports the failure).
+        self.pending = false;
+        result
+    }
+
+    /// Advance `h` seconds of simulation time.
+    pub fn step(&mut self, h: f64) -> Result<(), StepStop> {
+        let sim = self.simulation().map_err(StepStop::Input)?;
+        match sim.step(h) {
+            Ok(()) => Ok(()),
+            Err(SimError::Input(e)) => Err(StepStop::Input(e.to_string())),
+            Err(SimError::Stopped { time, reason }) => Err(StepStop::Stopped { time, reason }),
+        }
+    }
+
+    /// Simulation time [s] (0 at initialisation).
+    pub fn time(&self) -> f64 {
+        self.sim.as_ref().map_or(0.0, |s| s.state().time)
+    }
+
+    pub fn snapshot(&self) -> Option<Snapshot> {
+        let sim = self.sim.as_ref()?;
+        Some(Snapshot { params: self.params, inputs: self.inputs, state: sim.state().clone(), pending: self.pending })
+    }
+
+    /// Restore a snapshot (of an instance of the same FMU).
+    pub fn restore(&mut self, snap: &Snapshot) -> Result<(), String> {
+        if snap.params != self.params || self.sim.is_none() {
+            self.params = snap.params;
+            self.sim = Some(self.build()?);
+        }
+        self.inputs = snap.inputs;
+        let sim = self.sim.as_mut().expect("built above");
+        // The simulation's inputs are the ones it last saw; the pending ones follow at the next use.
+        sim.inputs.speed = SpeedProfile::Constant(snap.inputs.speed);
+        sim.inputs.external = snap.inputs.external;
+        sim.set_state(snap.state.clone()).map_err(|e| e.to_string())?;
+        self.pending = snap.pending;
+        Ok(())
+    }
+
+    /// `∂unknown/∂known` for output/input pairs: the film force of a bearing FMU with respect to
+    /// the journal from the core's linearisation; other direct dependencies by central
+    /// differences; pairs without a direct dependency are 0.
+    pub fn derivative(&mut self, unknown: Field, pad: usize, known: Field) -> Result<f64, String> {
+        use Field::*;
+        if !dependencies(&self.setup, unknown).contains(&known) {
+            return Ok(0.0);
+        }
+        let coupling = self.setup.coupling;
+        let sim = self.simulation()?;
+        if coupling == Coupling::Bearing
+            && matches!(unknown, BearingForceX | BearingForceY)
+            && matches!(known, JournalX | JournalY | JournalVx | JournalVy)
+        {
+            let jac = sim.force_jacobian().map_err(|e| e.to_string())?;
+            return Ok(jac[unknown as usize - BearingForceX as usize][known as usize - JournalX as usize]);
+        }
+        let base = self.get(known, 0)?;
+        let omega = self.inputs.speed.max(1.0);
+        let h = match known {
+            Speed => 1e-6 * omega,
+            JournalX | JournalY => 1e-6 * self.clearance,
+            _ => 1e-6 * self.clearance * omega,
+        };
+        let mut values = [0.0; 2];
+        for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
+            self.set(known, "", base + sign * h)?;
+            values[k] = self.get(unknown, pad)?;
+        }
+        self.set(known, "", base)?;
+        self.simulation()?;
+        Ok((values[0] - values[1]) / (2.0 * h))
+    }
+}
+
+fn positive(name: &str, v: f64) -> Result<f64, String> {
+    if v > 0.0 { Ok(v) } else { Err(err(name, v, "a value > 0")) }
+}
+
+fn non_negative(name: &str, v: f64) -> Result<f64, String> {
+    if v >= 0.0 { Ok(v) } else { Err(err(name, v, "a value >= 0")) }
+}
