@@ -26,7 +26,11 @@ fn check_jacobian(name: &str, kind: ModelKind) {
     let mut sim = Simulation::bearing_element(b, kind, inputs(vec![]), Settings::default()).unwrap();
     let omega = 7000.0 * PI / 30.0;
     let eq = sim.equilibrium().clone();
-    let j0 = [eq.x + 0.03 * cp, eq.y - 0.02 * cp, 0.01 * cp * omega, 0.015 * cp * omega];
+    let j0 = [eq.x + 0.05 * cp, eq.y - 0.02 * cp, 0.01 * cp * omega, 0.02 * cp * omega];
+    sim.set_journal(j0).unwrap();
+    // 1 ms on: the pads are off their equilibrium too.
+    sim.step(1e-3).unwrap();
+    let j0 = sim.state().journal;
     sim.set_journal(j0).unwrap();
     let jac = sim.force_jacobian().unwrap();
     let steps = [1e-5 * cp, 1e-5 * cp, 1e-5 * cp * omega, 1e-5 * cp * omega];

@@ -122,23 +122,7 @@ impl Model {
             JournalX | JournalY | JournalVx | JournalVy if self.setup.coupling == Coupling::Bearing => {
                 i.journal[field as usize - JournalX as usize]
             }
-            _ => {
-                let sim = self.simulation()?;
-                let o = sim.outputs();
-                match field {
-                    JournalX => o.journal[0],
-                    JournalY => o.journal[1],
-                    JournalVx => o.journal[2],
-                    JournalVy => o.journal[3],
-                    BearingForceX => o.force[0],
-                    BearingForceY => o.force[1],
-                    PadTilt => o.pads[pad].tilt,
-                    PadPivot => o.pads[pad].pivot,
-                    MinFilm => o.min_film,
-                    MaxPressure => o.max_pressure,
-                    _ => unreachable!("parameters and inputs are handled above"),
-                }
-            }
+            _ => output_value(&self.simulation()?.outputs(), field, pad),
         })
     }
 
@@ -307,6 +291,7 @@ impl Model {
             return Ok(0.0);
         }
         let coupling = self.setup.coupling;
+        let clearance = self.clearance;
         let sim = self.simulation()?;
         if coupling == Coupling::Bearing
             && matches!(unknown, BearingForceX | BearingForceY)
@@ -315,21 +300,54 @@ impl Model {
             let jac = sim.force_jacobian().map_err(|e| e.to_string())?;
             return Ok(jac[unknown as usize - BearingForceX as usize][known as usize - JournalX as usize]);
         }
-        let base = self.get(known, 0)?;
-        let omega = self.inputs.speed.max(1.0);
+        // Central differences on the simulation itself, restored exactly afterwards (a derivative
+        // query must not change the future).
+        let omega = sim.inputs.speed.at(sim.state().time).0;
+        let journal = sim.state().journal;
         let h = match known {
-            Speed => 1e-6 * omega,
-            JournalX | JournalY => 1e-6 * self.clearance,
-            _ => 1e-6 * self.clearance * omega,
+            Speed => 1e-6 * omega.max(1.0),
+            JournalX | JournalY => 1e-6 * clearance,
+            _ => 1e-6 * clearance * omega.max(1.0),
         };
         let mut values = [0.0; 2];
+        let perturb = |sim: &mut Simulation, d: f64| -> Result<(), String> {
+            match known {
+                Speed => {
+                    sim.inputs.speed = SpeedProfile::Constant(omega + d);
+                    sim.reevaluate().map_err(|e| e.to_string())
+                }
+                _ => {
+                    let mut j = journal;
+                    j[known as usize - JournalX as usize] += d;
+                    sim.set_journal(j).map_err(|e| e.to_string())
+                }
+            }
+        };
         for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
-            self.set(known, "", base + sign * h)?;
-            values[k] = self.get(unknown, pad)?;
+            let r = perturb(sim, sign * h);
+            values[k] = output_value(&sim.outputs(), unknown, pad);
+            r?;
         }
-        self.set(known, "", base)?;
-        self.simulation()?;
+        perturb(sim, 0.0)?;
         Ok((values[0] - values[1]) / (2.0 * h))
+    }
+}
+
+/// An output of the simulation.
+fn output_value(o: &tiltpad::dynamics::Outputs, field: Field, pad: usize) -> f64 {
+    use Field::*;
+    match field {
+        JournalX => o.journal[0],
+        JournalY => o.journal[1],
+        JournalVx => o.journal[2],
+        JournalVy => o.journal[3],
+        BearingForceX => o.force[0],
+        BearingForceY => o.force[1],
+        PadTilt => o.pads[pad].tilt,
+        PadPivot => o.pads[pad].pivot,
+        MinFilm => o.min_film,
+        MaxPressure => o.max_pressure,
+        _ => f64::NAN,
     }
 }
 

@@ -18,3 +18,74 @@ pub fn example(name: &str) -> Bearing {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
+
+/// The tiltpad-fmu shared library built beside this test (cargo builds the workspace's default
+/// members, the FMU crate among them, before running tests).
+pub fn fmu_library() -> std::path::PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let dir = exe.parent().unwrap().parent().unwrap();
+    let lib = dir.join("libtiltpad_fmu.so");
+    assert!(
+        lib.is_file(),
+        "{} is missing: run `cargo build --release -p tiltpad-fmu` (or `cargo test --release`)",
+        lib.display()
+    );
+    lib
+}
+
+/// A scratch directory of this test binary.
+pub fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("tiltpad-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Package an FMU with the CLI (`tiltpad fmu ... --library`) and return its path.
+pub fn package_fmu(config: &str, coupling: &str, version: u8, dir: &std::path::Path) -> std::path::PathBuf {
+    let out = dir.join(format!("{coupling}{version}.fmu"));
+    let cfg = format!("{}/examples/{config}", env!("CARGO_MANIFEST_DIR"));
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_tiltpad"))
+        .args(["fmu", &cfg, "--coupling", coupling, "--fmi-version", &version.to_string(), "--out"])
+        .arg(&out)
+        .arg("--library")
+        .arg(fmu_library())
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "tiltpad fmu failed: {}", String::from_utf8_lossy(&st.stderr));
+    out
+}
+
+/// Unpack a (stored, as `tiltpad fmu` writes them) zip archive into `dir`.
+pub fn unzip_stored(archive: &std::path::Path, dir: &std::path::Path) {
+    let data = std::fs::read(archive).unwrap();
+    let u16_at = |i: usize| u16::from_le_bytes([data[i], data[i + 1]]) as usize;
+    let u32_at = |i: usize| u32::from_le_bytes([data[i], data[i + 1], data[i + 2], data[i + 3]]) as usize;
+    let mut i = 0;
+    while u32_at(i) == 0x0403_4b50 {
+        assert_eq!(u16_at(i + 8), 0, "only stored entries are expected");
+        let size = u32_at(i + 18);
+        let (name_len, extra) = (u16_at(i + 26), u16_at(i + 28));
+        let name = std::str::from_utf8(&data[i + 30..i + 30 + name_len]).unwrap();
+        let start = i + 30 + name_len + extra;
+        let path = dir.join(name);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, &data[start..start + size]).unwrap();
+        i = start + size;
+    }
+}
+
+/// The GUID / instantiation token in a modelDescription.xml.
+pub fn guid_of(model_description: &str) -> String {
+    let key = if model_description.contains("instantiationToken=") { "instantiationToken=\"" } else { "guid=\"" };
+    let s = &model_description[model_description.find(key).unwrap() + key.len()..];
+    s[..s.find('"').unwrap()].to_string()
+}
+
+/// Value reference of a variable named in a modelDescription.xml.
+pub fn vr_of(model_description: &str, name: &str) -> u32 {
+    let key = format!("name=\"{name}\" valueReference=\"");
+    let s =
+        &model_description[model_description.find(&key).unwrap_or_else(|| panic!("no variable {name}")) + key.len()..];
+    s[..s.find('"').unwrap()].parse().unwrap()
+}
