@@ -119,7 +119,7 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
             );
             let _ = writeln!(
                 out,
-                "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>"
+                "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"true\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>"
             );
         }
         Version::Fmi3 => {
@@ -253,7 +253,7 @@ pub fn documentation(setup: &Setup, guid: &str, bearing_name: &str) -> String {
     h.push_str("</table>\n<h2>Assumptions</h2>\n<ul>\n");
     let mut items = vec![
         "Units are SI (REP 103 style frame: x, y in the bearing's frame, angles in radians); display units (rpm, um, kN, MPa) are for the host's display only.",
-        "Inputs are held constant over a communication step (canInterpolateInputs = false). The shaft speed is integrated into the rotor angle, which places the unbalance.",
+        "Inputs are held constant over a communication step; FMI 2 hosts may give the speed's first derivative (fmi2SetRealInputDerivatives, canInterpolateInputs = true), and the speed then ramps over the step. The shaft speed is integrated into the rotor angle, which places the unbalance.",
         "Inside a step, an adaptive Dormand-Prince 5(4) integrator lands exactly on the communication point; any step size is accepted (variable communication steps).",
         "At initialisation the journal and pads start from the static equilibrium under static_load at the start speed.",
         "Massless pads are constraints (moment = 0, pivot force = spring force) solved at every evaluation; pad tilts are states.",

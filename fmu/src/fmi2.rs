@@ -433,15 +433,19 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetRealInputDerivatives(
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: Component,
-    _vr: *const Vr,
-    _n: usize,
-    _order: *const c_int,
-    _value: *const f64,
+    vr: *const Vr,
+    n: usize,
+    order: *const c_int,
+    value: *const f64,
 ) -> c_int {
-    guarded(c, "fmi2SetRealInputDerivatives", st(Status::Error), |inst| {
-        st(inst.error("fmi2SetRealInputDerivatives: inputs are held over a step (canInterpolateInputs = false)"))
+    let func = "fmi2SetRealInputDerivatives";
+    guarded(c, func, st(Status::Error), |inst| {
+        let (Some(v), Some(o), Some(x)) = (unsafe { (slice(vr, n), slice(order, n), slice(value, n)) }) else {
+            return st(inst.error(&format!("{func}: an array argument is NULL")));
+        };
+        st(inst.set_input_derivatives(func, v, o, x))
     })
 }
 

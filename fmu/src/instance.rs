@@ -436,6 +436,28 @@ impl Instance {
         Status::Ok
     }
 
+    /// FMI 2 input derivatives: order 1 of the speed (the speed ramps over the step).
+    pub fn set_input_derivatives(&mut self, func: &str, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
+        if !self.allowed(func, &[Phase::Initialization, Phase::Stepping]) {
+            return Status::Error;
+        }
+        for ((&vr, &order), &v) in vrs.iter().zip(orders).zip(values) {
+            let Some(var) = self.variable(vr).cloned() else {
+                return self.error(&format!("{func}: no variable with value reference {vr}"));
+            };
+            if var.field != Field::Speed {
+                return self.error(&format!("{func}: {}: only the speed input can be interpolated", var.name));
+            }
+            if order != 1 {
+                return self.error(&format!("{func}: order {order}: only first derivatives are used"));
+            }
+            if let Err(e) = self.model.set_speed_rate(v) {
+                return self.error(&format!("{func}: {e}"));
+            }
+        }
+        Status::Ok
+    }
+
     /// One communication step. Returns the status and whether the FMU asks to terminate.
     pub fn do_step(&mut self, func: &str, point: f64, h: f64) -> Status {
         if !self.allowed(func, &[Phase::Stepping]) {

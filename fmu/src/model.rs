@@ -26,6 +26,8 @@ pub struct Params {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct InputValues {
     pub speed: f64,
+    /// dΩ/dt given with the speed (FMI 2 input derivative), 0 = held.
+    pub speed_rate: f64,
     pub external: [f64; 2],
     pub journal: [f64; 4],
 }
@@ -38,6 +40,8 @@ pub struct Snapshot {
     pub state: SimState,
     /// Inputs set since the simulation last saw them.
     pub pending: bool,
+    /// Simulation time the speed ramp starts from (when the inputs were applied).
+    pub speed_from: f64,
 }
 
 /// Why a step did not complete.
@@ -79,8 +83,12 @@ impl Model {
             relative_tolerance: 1e-6,
             min_film_fraction: 0.02,
         };
-        let inputs =
-            InputValues { speed: s.speed, external: [0.0; 2], journal: [s.journal[0], s.journal[1], 0.0, 0.0] };
+        let inputs = InputValues {
+            speed: s.speed,
+            speed_rate: 0.0,
+            external: [0.0; 2],
+            journal: [s.journal[0], s.journal[1], 0.0, 0.0],
+        };
         let clearance = config.pad_clearance;
         Model { setup, config, clearance, params, inputs, host_tolerance: None, sim: None, pending: false }
     }
@@ -161,6 +169,8 @@ impl Model {
             }
             Speed => {
                 self.inputs.speed = non_negative(name, value)?;
+                // A new value without a new derivative is held (FMI 2: derivatives reset).
+                self.inputs.speed_rate = 0.0;
                 self.pending = true;
                 return Ok(());
             }
@@ -177,6 +187,16 @@ impl Model {
             _ => return Err(format!("{name} is an output and cannot be set")),
         }
         self.sim = None;
+        Ok(())
+    }
+
+    /// Set dΩ/dt for the coming step (the speed ramps linearly from the value set).
+    pub fn set_speed_rate(&mut self, rate: f64) -> Result<(), String> {
+        if !rate.is_finite() {
+            return Err(err("speed derivative", rate, "a finite rate in rad/s^2"));
+        }
+        self.inputs.speed_rate = rate;
+        self.pending = true;
         Ok(())
     }
 
@@ -234,7 +254,7 @@ impl Model {
     fn apply_inputs(&mut self) -> Result<(), String> {
         let i = self.inputs;
         let sim = self.sim.as_mut().ok_or("no simulation")?;
-        sim.inputs.speed = SpeedProfile::Constant(i.speed);
+        sim.inputs.speed = speed_profile(&i, sim.state().time);
         sim.inputs.external = i.external;
         let result = if sim.is_bearing_element() {
             sim.set_journal(i.journal).map_err(|e| e.to_string())
@@ -263,7 +283,17 @@ impl Model {
 
     pub fn snapshot(&self) -> Option<Snapshot> {
         let sim = self.sim.as_ref()?;
-        Some(Snapshot { params: self.params, inputs: self.inputs, state: sim.state().clone(), pending: self.pending })
+        let speed_from = match sim.inputs.speed {
+            SpeedProfile::Ramp { time, .. } => time,
+            _ => 0.0,
+        };
+        Some(Snapshot {
+            params: self.params,
+            inputs: self.inputs,
+            state: sim.state().clone(),
+            pending: self.pending,
+            speed_from,
+        })
     }
 
     /// Restore a snapshot (of an instance of the same FMU).
@@ -275,7 +305,7 @@ impl Model {
         self.inputs = snap.inputs;
         let sim = self.sim.as_mut().expect("built above");
         // The simulation's inputs are the ones it last saw; the pending ones follow at the next use.
-        sim.inputs.speed = SpeedProfile::Constant(snap.inputs.speed);
+        sim.inputs.speed = speed_profile(&snap.inputs, snap.speed_from);
         sim.inputs.external = snap.inputs.external;
         sim.set_state(snap.state.clone()).map_err(|e| e.to_string())?;
         self.pending = snap.pending;
@@ -310,26 +340,37 @@ impl Model {
             _ => 1e-6 * clearance * omega.max(1.0),
         };
         let mut values = [0.0; 2];
-        let perturb = |sim: &mut Simulation, d: f64| -> Result<(), String> {
+        let saved = sim.inputs.speed.clone();
+        // d = None restores the simulation exactly.
+        let perturb = |sim: &mut Simulation, d: Option<f64>| -> Result<(), String> {
             match known {
                 Speed => {
-                    sim.inputs.speed = SpeedProfile::Constant(omega + d);
+                    sim.inputs.speed = d.map_or(saved.clone(), |d| SpeedProfile::Constant(omega + d));
                     sim.reevaluate().map_err(|e| e.to_string())
                 }
                 _ => {
                     let mut j = journal;
-                    j[known as usize - JournalX as usize] += d;
+                    j[known as usize - JournalX as usize] += d.unwrap_or(0.0);
                     sim.set_journal(j).map_err(|e| e.to_string())
                 }
             }
         };
         for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
-            let r = perturb(sim, sign * h);
+            let r = perturb(sim, Some(sign * h));
             values[k] = output_value(&sim.outputs(), unknown, pad);
             r?;
         }
-        perturb(sim, 0.0)?;
+        perturb(sim, None)?;
         Ok((values[0] - values[1]) / (2.0 * h))
+    }
+}
+
+/// The speed the simulation sees: held, or ramping from the time the inputs were applied.
+fn speed_profile(i: &InputValues, from: f64) -> SpeedProfile {
+    if i.speed_rate == 0.0 {
+        SpeedProfile::Constant(i.speed)
+    } else {
+        SpeedProfile::Ramp { time: from, speed: i.speed, rate: i.speed_rate }
     }
 }
 

@@ -309,7 +309,7 @@ pub fn table(setup: &Setup) -> Vec<Variable> {
         Some(s.speed),
         Some("rad/s"),
         Some("rpm"),
-        "Shaft speed, held over each communication step",
+        "Shaft speed, held over each communication step (FMI 2: or ramped with its derivative)",
     );
     if journal {
         push(

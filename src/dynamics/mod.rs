@@ -228,11 +228,7 @@ impl Simulation {
         let base = if rotor.has_disk() { PAD_BASE_JEFFCOTT } else { PAD_BASE_RIGID };
         let n = base + pad_states;
         // Absolute error scales: positions Cp, velocities Cp Ω_max, tilts Cp / Rpiv.
-        let omega_max = match &inputs.speed {
-            SpeedProfile::Constant(w) => *w,
-            SpeedProfile::Piecewise(p) => p.iter().map(|q| q.1).fold(0.0, f64::max),
-        }
-        .max(1.0);
+        let omega_max = inputs.speed.max_until(0.0).max(1.0);
         let rtol = settings.tolerances.rtol;
         let mut scale = vec![0.0; n];
         scale[0] = rtol * 1.0;

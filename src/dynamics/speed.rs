@@ -12,6 +12,9 @@ pub enum SpeedProfile {
     Constant(f64),
     /// (time [s], speed [rad/s]) points with strictly increasing times.
     Piecewise(Vec<(f64, f64)>),
+    /// A ramp from `speed` [rad/s] at `time` [s] at `rate` [rad/s²], not below 0 (a
+    /// co-simulation input given with its derivative).
+    Ramp { time: f64, speed: f64, rate: f64 },
 }
 
 impl SpeedProfile {
@@ -80,6 +83,19 @@ impl SpeedProfile {
                 }
                 (p[p.len() - 1].1, 0.0)
             }
+            SpeedProfile::Ramp { time, speed, rate } => {
+                let w = speed + rate * (t - time);
+                if w > 0.0 { (w, *rate) } else { (0.0, 0.0) }
+            }
+        }
+    }
+
+    /// The largest speed up to time `until` [s] (for error scales).
+    pub fn max_until(&self, until: f64) -> f64 {
+        match self {
+            SpeedProfile::Constant(w) => *w,
+            SpeedProfile::Piecewise(p) => p.iter().map(|q| q.1).fold(0.0, f64::max),
+            SpeedProfile::Ramp { time, speed, rate } => speed.max(speed + rate * (until - time)),
         }
     }
 }
