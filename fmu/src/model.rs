@@ -63,6 +63,8 @@ pub struct Model {
     pub host_tolerance: Option<f64>,
     sim: Option<Simulation>,
     pending: bool,
+    /// The force Jacobian at the current state (a host asks for it one column at a time).
+    jacobian: Option<[[f64; 4]; 2]>,
 }
 
 fn err(field: &str, value: impl std::fmt::Display, allowed: &str) -> String {
@@ -90,7 +92,17 @@ impl Model {
             journal: [s.journal[0], s.journal[1], 0.0, 0.0],
         };
         let clearance = config.pad_clearance;
-        Model { setup, config, clearance, params, inputs, host_tolerance: None, sim: None, pending: false }
+        Model {
+            setup,
+            config,
+            clearance,
+            params,
+            inputs,
+            host_tolerance: None,
+            sim: None,
+            pending: false,
+            jacobian: None,
+        }
     }
 
     /// Back to the start values (FMI Reset).
@@ -207,6 +219,7 @@ impl Model {
             self.pending = true;
         }
         if self.pending {
+            self.jacobian = None;
             self.apply_inputs()?;
         }
         Ok(self.sim.as_mut().expect("built above"))
@@ -268,6 +281,7 @@ impl Model {
 
     /// Advance `h` seconds of simulation time.
     pub fn step(&mut self, h: f64) -> Result<(), StepStop> {
+        self.jacobian = None;
         let sim = self.simulation().map_err(StepStop::Input)?;
         match sim.step(h) {
             Ok(()) => Ok(()),
@@ -298,6 +312,7 @@ impl Model {
 
     /// Restore a snapshot (of an instance of the same FMU).
     pub fn restore(&mut self, snap: &Snapshot) -> Result<(), String> {
+        self.jacobian = None;
         if snap.params != self.params || self.sim.is_none() {
             self.params = snap.params;
             self.sim = Some(self.build()?);
@@ -322,12 +337,17 @@ impl Model {
         }
         let coupling = self.setup.coupling;
         let clearance = self.clearance;
+        let cached = if self.pending { None } else { self.jacobian };
         let sim = self.simulation()?;
         if coupling == Coupling::Bearing
             && matches!(unknown, BearingForceX | BearingForceY)
             && matches!(known, JournalX | JournalY | JournalVx | JournalVy)
         {
-            let jac = sim.force_jacobian().map_err(|e| e.to_string())?;
+            let jac = match cached {
+                Some(j) => j,
+                None => sim.force_jacobian().map_err(|e| e.to_string())?,
+            };
+            self.jacobian = Some(jac);
             return Ok(jac[unknown as usize - BearingForceX as usize][known as usize - JournalX as usize]);
         }
         // Central differences on the simulation itself, restored exactly afterwards (a derivative

@@ -241,5 +241,16 @@ for version in (2, 3):
     s.terminate()
     s.freeInstance()
 
+# 6. The README's example: the bearing FMU under a rotor written in Python reproduces the journal FMU.
+import re
+
+example = Path(__file__).resolve().parents[2] / "examples" / "fmu_coupling.py"
+out = subprocess.run([sys.executable, str(example), fmus[("bearing", 2)], fmus[("journal", 2)], "--duration", "0.01"],
+                     check=True, capture_output=True, text=True).stdout
+ratio = float(re.search(r"scales the difference by ([0-9.]+)", out).group(1))
+share = [float(p) for p in re.findall(r"\(([0-9.]+)% of the orbit", out)]
+check("examples/fmu_coupling.py: bearing FMU + Python rotor vs journal FMU", 0.4 < ratio < 0.6 and share[-1] < 1.0,
+      out.strip().replace("\n", "; "))
+
 print(f"{len(failures)} failed" if failures else "all fmpy checks passed")
 sys.exit(1 if failures else 0)
