@@ -371,29 +371,37 @@ impl Instance {
         if !self.allowed(func, &[Initialization, Stepping, Discarded, Terminated, Error]) {
             return Status::Error;
         }
-        let mut k = 0;
+        let mut fields = Vec::with_capacity(out.len());
         for &vr in vrs {
-            let Some(v) = self.variable(vr).cloned() else {
+            let Some(v) = self.variable(vr) else {
                 return self.error(&format!("{func}: no variable with value reference {vr}"));
             };
             if v.ty != ty {
-                return self.error(&format!("{func}: {} (value reference {vr}) is not of this type", v.name));
+                let msg = format!("{func}: {} (value reference {vr}) is not of this type", v.name);
+                return self.error(&msg);
             }
-            if k + v.count > out.len() {
+            if fields.len() + v.count > out.len() {
                 return self.error(&format!("{func}: nValues {} is too small for the requested variables", out.len()));
             }
             for e in 0..v.count {
-                let pad = v.pad.unwrap_or(e);
-                let value = if v.field == Field::Time { Ok(self.time()) } else { self.model.get(v.field, pad) };
-                match value {
-                    Ok(x) => out[k] = x,
-                    Err(e) => return self.error(&format!("{func} {}: {e}", v.name)),
-                }
-                k += 1;
+                fields.push((v.field, v.pad.unwrap_or(e)));
             }
         }
-        if k != out.len() {
-            return self.error(&format!("{func}: nValues {} does not match the {k} values requested", out.len()));
+        if fields.len() != out.len() {
+            return self.error(&format!(
+                "{func}: nValues {} does not match the {} values requested",
+                out.len(),
+                fields.len()
+            ));
+        }
+        let time = self.time();
+        if let Err(e) = self.model.get_many(&fields, out) {
+            return self.error(&format!("{func}: {e}"));
+        }
+        for (o, (f, _)) in out.iter_mut().zip(&fields) {
+            if *f == Field::Time {
+                *o = time;
+            }
         }
         Status::Ok
     }

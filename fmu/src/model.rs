@@ -146,6 +146,20 @@ impl Model {
         })
     }
 
+    /// Several values at once (the simulation's outputs are gathered once).
+    pub fn get_many(&mut self, fields: &[(Field, usize)], out: &mut [f64]) -> Result<(), String> {
+        let coupling = self.setup.coupling;
+        let needs_outputs = fields.iter().any(|(f, _)| is_output(coupling, *f));
+        let outputs = if needs_outputs { Some(self.simulation()?.outputs()) } else { None };
+        for (o, &(f, pad)) in out.iter_mut().zip(fields) {
+            *o = match &outputs {
+                Some(outs) if is_output(coupling, f) => output_value(outs, f, pad),
+                _ => self.get(f, pad)?,
+            };
+        }
+        Ok(())
+    }
+
     /// Set a parameter or input. Parameters drop the simulation (it is rebuilt from them).
     pub fn set(&mut self, field: Field, name: &str, value: f64) -> Result<(), String> {
         use Field::*;
@@ -220,7 +234,7 @@ impl Model {
         }
         if self.pending {
             self.jacobian = None;
-            self.apply_inputs()?;
+            self.apply_inputs(true)?;
         }
         Ok(self.sim.as_mut().expect("built above"))
     }
@@ -263,16 +277,18 @@ impl Model {
         sim.map_err(|e| e.to_string())
     }
 
-    /// Hand the inputs to the simulation and re-evaluate its outputs.
-    fn apply_inputs(&mut self) -> Result<(), String> {
+    /// Hand the inputs to the simulation; with `evaluate`, re-evaluate its outputs too (a step
+    /// that follows does not need them).
+    fn apply_inputs(&mut self, evaluate: bool) -> Result<(), String> {
         let i = self.inputs;
         let sim = self.sim.as_mut().ok_or("no simulation")?;
         sim.inputs.speed = speed_profile(&i, sim.state().time);
         sim.inputs.external = i.external;
-        let result = if sim.is_bearing_element() {
-            sim.set_journal(i.journal).map_err(|e| e.to_string())
-        } else {
-            sim.reevaluate().map_err(|e| e.to_string())
+        let result = match (sim.is_bearing_element(), evaluate) {
+            (true, true) => sim.set_journal(i.journal).map_err(|e| e.to_string()),
+            (true, false) => sim.place_journal(i.journal).map_err(|e| e.to_string()),
+            (false, true) => sim.reevaluate().map_err(|e| e.to_string()),
+            (false, false) => Ok(()),
         };
         // Even a failed re-evaluation has consumed the inputs (the step reports the failure).
         self.pending = false;
@@ -282,7 +298,13 @@ impl Model {
     /// Advance `h` seconds of simulation time.
     pub fn step(&mut self, h: f64) -> Result<(), StepStop> {
         self.jacobian = None;
-        let sim = self.simulation().map_err(StepStop::Input)?;
+        if self.sim.is_none() {
+            self.simulation().map_err(StepStop::Input)?;
+        }
+        if self.pending {
+            self.apply_inputs(false).map_err(StepStop::Input)?;
+        }
+        let sim = self.sim.as_mut().expect("built above");
         match sim.step(h) {
             Ok(()) => Ok(()),
             Err(SimError::Input(e)) => Err(StepStop::Input(e.to_string())),
@@ -391,6 +413,16 @@ fn speed_profile(i: &InputValues, from: f64) -> SpeedProfile {
         SpeedProfile::Constant(i.speed)
     } else {
         SpeedProfile::Ramp { time: from, speed: i.speed, rate: i.speed_rate }
+    }
+}
+
+/// True for the fields the simulation computes (not parameter or input values).
+fn is_output(coupling: Coupling, f: Field) -> bool {
+    use Field::*;
+    match f {
+        JournalX | JournalY | JournalVx | JournalVy => coupling == Coupling::Journal,
+        BearingForceX | BearingForceY | PadTilt | PadPivot | MinFilm | MaxPressure => true,
+        _ => false,
     }
 }
 

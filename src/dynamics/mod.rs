@@ -302,9 +302,11 @@ impl Simulation {
         self.prescribed
     }
 
-    /// Set the journal position [m] and velocity [m/s] of a bearing element; the outputs are
-    /// re-evaluated (the massless pad rates that the next step starts from are left untouched).
-    pub fn set_journal(&mut self, journal: [f64; 4]) -> Result<(), InputError> {
+    /// Set the journal of a bearing element for the next step without re-evaluating the outputs
+    /// (they stay those of the previous journal until the step; see [`set_journal`]).
+    ///
+    /// [`set_journal`]: Self::set_journal
+    pub fn place_journal(&mut self, journal: [f64; 4]) -> Result<(), InputError> {
         if !self.prescribed {
             return Err(InputError::new(
                 "journal",
@@ -316,8 +318,15 @@ impl Simulation {
             let name = ["journal x", "journal y", "journal vx", "journal vy"][i];
             return Err(InputError::new(name, journal[i], "a finite value"));
         }
-        let kept = self.state.journal;
         self.state.journal = journal;
+        Ok(())
+    }
+
+    /// Set the journal position [m] and velocity [m/s] of a bearing element; the outputs are
+    /// re-evaluated (the massless pad rates that the next step starts from are left untouched).
+    pub fn set_journal(&mut self, journal: [f64; 4]) -> Result<(), InputError> {
+        let kept = self.state.journal;
+        self.place_journal(journal)?;
         if let Err(e) = self.refresh_outputs(false) {
             self.state.journal = kept;
             let _ = self.refresh_outputs(false);
