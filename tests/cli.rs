@@ -220,3 +220,55 @@ fn modes_reports_both_linear_models_and_thresholds() {
     assert_eq!(code, 0);
     assert!(out.contains("threshold Q") && out.contains("log dec"));
 }
+
+#[test]
+fn fmu_packaging_rejects_bad_input_with_code_2() {
+    let dir = common::scratch("cli-fmu");
+    let lib = common::fmu_library();
+    let lib = lib.to_str().unwrap();
+    let text = std::fs::read_to_string(format!("{}/{FIVE}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v.as_object_mut().unwrap().remove("operating");
+    let no_op = dir.join("no-operating.json");
+    std::fs::write(&no_op, v.to_string()).unwrap();
+    let out = dir.join("x.fmu");
+    let out = out.to_str().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &[
+                "fmu",
+                no_op.to_str().unwrap(),
+                "--coupling",
+                "journal",
+                "--fmi-version",
+                "2",
+                "--out",
+                out,
+                "--library",
+                lib,
+            ],
+            "operating",
+        ),
+        (
+            &["fmu", FIVE, "--coupling", "journal", "--fmi-version", "2", "--out", out, "--library", "/nonexistent.so"],
+            "--library",
+        ),
+        (&["fmu", FIVE, "--coupling", "journal", "--fmi-version", "4", "--out", out, "--library", lib], "fmi-version"),
+        (&["fmu", FIVE, "--coupling", "shaft", "--fmi-version", "2", "--out", out, "--library", lib], "coupling"),
+        (
+            &["fmu", "missing.json", "--coupling", "bearing", "--fmi-version", "3", "--out", out, "--library", lib],
+            "CONFIG",
+        ),
+    ];
+    for (args, needle) in cases {
+        let (code, _, err) = tiltpad(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    assert!(!std::path::Path::new(out).exists(), "no archive is written on bad input");
+    // And a good one: the message names the GUID.
+    let (code, _, err) =
+        tiltpad(&["fmu", FIVE, "--coupling", "bearing", "--fmi-version", "3", "--out", out, "--library", lib]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("GUID {") && std::path::Path::new(out).is_file(), "{err}");
+}

@@ -741,3 +741,29 @@ fn bearing_fmu_directional_derivatives_equal_differences_through_the_abi() {
     assert_eq!(d, 0.0);
     let _ = Path::new("");
 }
+
+#[test]
+fn logging_follows_logging_on_and_the_categories() {
+    let u = unpack("five-pad-lbp.json", "journal", 2);
+    let f = Fmu2::new(&u); // loggingOn = false
+    assert!(!f.messages().contains("logEvents"), "{}", f.messages());
+    assert_eq!(f.set("viscosity", -1.0), ERROR);
+    assert!(
+        f.messages().contains("logStatusError: fmi2SetReal: invalid `viscosity` = -1"),
+        "errors are always logged: {}",
+        f.messages()
+    );
+    type Logging = unsafe extern "C" fn(*mut c_void, c_int, usize, *const *const c_char) -> c_int;
+    let set_logging: Symbol<Logging> = f.sym("fmi2SetDebugLogging");
+    let events = CString::new("logEvents").unwrap();
+    let bogus = CString::new("logEverything").unwrap();
+    assert_eq!(unsafe { set_logging(f.c, 1, 1, &bogus.as_ptr()) }, ERROR);
+    assert!(f.messages().contains("unknown log category"), "{}", f.messages());
+    assert_eq!(unsafe { set_logging(f.c, 1, 1, &events.as_ptr()) }, OK);
+    f.init();
+    assert!(f.messages().contains("logEvents: initialised at the static equilibrium"), "{}", f.messages());
+    assert!(!f.messages().contains("] logCalls:"), "logCalls stays off unless asked for: {}", f.messages());
+    assert_eq!(unsafe { set_logging(f.c, 1, 0, std::ptr::null()) }, OK);
+    assert_eq!(f.step(0.0, 1e-4), OK);
+    assert!(f.messages().contains("logCalls: fmi2DoStep"), "{}", f.messages());
+}

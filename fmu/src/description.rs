@@ -261,6 +261,7 @@ pub fn documentation(setup: &Setup, guid: &str, bearing_name: &str) -> String {
         "FMU state get/set/serialise captures everything that shapes the future (states, integrator step, inputs, parameters, time): a rollback reproduces the run bit for bit.",
         "Directional derivatives: the film force with respect to journal position and velocity is the core's linearisation (pad film matrices with the massless pad constraints condensed); other direct dependencies (on the speed) by central differences.",
         "The bearing file used is resources/bearing.json; the parameters viscosity and pivot_stiffness override it.",
+        "Outputs read after inputs were set, without a step in between, are evaluated for the new inputs (the film force depends directly on the speed and, in a bearing FMU, on the journal); this is also answered in FMI 3 step mode.",
     ];
     if setup.coupling == Coupling::Bearing {
         items.push("Bearing FMU: within a step the journal moves on at the velocity given at its start (first-order hold); the journal inputs start at the static equilibrium of the file's operating point.");

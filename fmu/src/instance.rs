@@ -79,7 +79,8 @@ pub struct Logger {
 impl Logger {
     pub fn new(callback: LoggerFn, env: *mut c_void, name: &str, on: bool) -> Self {
         let name = CString::new(name.replace('\0', "")).unwrap_or_default();
-        Logger { callback, env, name, on, categories: [true; 5] }
+        // Every category but the verbose logCalls, until SetDebugLogging says otherwise.
+        Logger { callback, env, name, on, categories: [true, true, true, true, false] }
     }
 
     /// Log a message; errors and discards go out even with logging off (hosts need the reason).
