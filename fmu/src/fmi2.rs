@@ -1,6 +1,10 @@
 //! The FMI 2.0 co-simulation C ABI: all 34 functions (the 25 common ones and the 9 of
 //! co-simulation). Each one converts C types and calls the shared layer in `instance`.
 
+// The safety contract of every export is the FMI 2.0 standard's (valid instance, arrays of the
+// stated length); each one checks what can be checked (NULL, call order) before use.
+#![allow(clippy::missing_safety_doc)]
+
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 

@@ -2,6 +2,10 @@
 //! Exchange, Scheduled Execution, clocks, configuration mode and event mode log why they are not
 //! available and return fmi3Error (they are declared absent in modelDescription.xml).
 
+// The safety contract of every export is the FMI 3.0 standard's; each one checks what can be
+// checked (NULL, call order) before use.
+#![allow(clippy::missing_safety_doc)]
+
 use std::ffi::{c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
