@@ -113,3 +113,25 @@ fn bearing_element_replays_a_journal_run_and_converges_with_the_hold_interval() 
     assert!(fine < 0.6 * coarse, "no convergence: {coarse:e} -> {fine:e}");
     assert!(fine < 1e-2, "{fine:e}");
 }
+
+#[test]
+fn pad_loads_start_at_the_equilibrium_pivot_loads_and_follow_the_state() {
+    let b = common::example("five-pad-lbp.json");
+    for kind in [ModelKind::Nonlinear, ModelKind::Kc, ModelKind::Synchronous] {
+        let mut sim =
+            Simulation::new(b.clone(), Rotor::rigid(50.0), kind, inputs(vec![]), Settings::default()).unwrap();
+        let eq: Vec<f64> = sim.equilibrium().pads.iter().map(|p| p.loads.radial).collect();
+        let start = sim.outputs().pad_loads;
+        for (a, e) in start.iter().zip(&eq) {
+            assert!((a - e).abs() <= 1e-6 * LOAD, "{kind:?}: {start:?} vs {eq:?}");
+        }
+        // A push against the load unloads the bottom pads and loads the top ones, except in the
+        // synchronous model, whose pads are condensed away (their loads stay at equilibrium).
+        sim.inputs.external = [-0.2 * LOAD, 0.0];
+        sim.step(5e-3).unwrap();
+        let moved = sim.outputs().pad_loads;
+        let changed = moved.iter().zip(&eq).any(|(a, e)| (a - e).abs() > 1e-3 * LOAD);
+        assert_eq!(changed, kind != ModelKind::Synchronous, "{kind:?}: {moved:?} vs {eq:?}");
+        assert!(moved.iter().all(|v| v.is_finite() && *v >= -1e-9 * LOAD), "{kind:?}: {moved:?}");
+    }
+}

@@ -101,10 +101,30 @@ pub(crate) struct PadParams {
 }
 
 /// The bearing in one of its three models.
+/// `radial` holds each pad's radial film load of the last evaluation [N] (outward, onto the pivot).
 pub(crate) enum BearingDynamics {
-    Nonlinear { model: BearingModel, slots: Vec<PadSlots>, params: PadParams },
-    Kc { eq: Equilibrium, slots: Vec<PadSlots>, params: PadParams },
-    Synchronous { x0: f64, y0: f64, f0: [f64; 2], k: Matrix2<f64>, b: Matrix2<f64>, min_film: f64, max_pressure: f64 },
+    Nonlinear {
+        model: BearingModel,
+        slots: Vec<PadSlots>,
+        params: PadParams,
+        radial: Vec<f64>,
+    },
+    Kc {
+        eq: Equilibrium,
+        slots: Vec<PadSlots>,
+        params: PadParams,
+        radial: Vec<f64>,
+    },
+    Synchronous {
+        x0: f64,
+        y0: f64,
+        f0: [f64; 2],
+        k: Matrix2<f64>,
+        b: Matrix2<f64>,
+        min_film: f64,
+        max_pressure: f64,
+        radial: Vec<f64>,
+    },
 }
 
 /// Values of one pad's DOFs: (δ, δ̇, ξ, ξ̇).
@@ -119,8 +139,11 @@ impl BearingDynamics {
         let params = PadParams { inertia: b.pad_inertia, mass: b.pad_mass, kpiv: b.pivot_stiffness };
         let (slots, _) = pad_layout(b, kind);
         match kind {
-            ModelKind::Nonlinear => BearingDynamics::Nonlinear { model, slots, params },
-            ModelKind::Kc => BearingDynamics::Kc { eq: eq.clone(), slots, params },
+            ModelKind::Nonlinear => {
+                let radial = vec![0.0; slots.len()];
+                BearingDynamics::Nonlinear { model, slots, params, radial }
+            }
+            ModelKind::Kc => BearingDynamics::Kc { eq: eq.clone(), radial: vec![0.0; slots.len()], slots, params },
             ModelKind::Synchronous => {
                 let c = eq.coefficients(&model, &[1.0])[0];
                 let f0 = eq.pads.iter().fold([0.0, 0.0], |a, p| [a[0] + p.loads.fx, a[1] + p.loads.fy]);
@@ -132,6 +155,7 @@ impl BearingDynamics {
                     b: c.damping,
                     min_film: eq.pads.iter().map(|p| p.loads.min_film).fold(f64::INFINITY, f64::min),
                     max_pressure: eq.pads.iter().map(|p| p.loads.max_pressure).fold(0.0, f64::max),
+                    radial: eq.pads.iter().map(|p| p.loads.radial).collect(),
                 }
             }
         }
@@ -157,7 +181,7 @@ impl BearingDynamics {
         rates: &mut [PadRates],
     ) -> Result<BearingOutput, SolveError> {
         match self {
-            BearingDynamics::Nonlinear { model, slots, params } => {
+            BearingDynamics::Nonlinear { model, slots, params, radial } => {
                 let mut out = BearingOutput { min_film: f64::INFINITY, ..Default::default() };
                 let mut cols = [Vector4::zeros(); 2];
                 for (k, film) in model.films.iter_mut().enumerate() {
@@ -219,6 +243,7 @@ impl BearingDynamics {
                         }
                     }
                     rates[k] = rate;
+                    radial[k] = loads.radial;
                     let v = pad_values(s, y, &rate);
                     write_pad_derivatives(s, params, &v, loads.moment, loads.radial, dy);
                     out.fx += loads.fx;
@@ -228,7 +253,7 @@ impl BearingDynamics {
                 }
                 Ok(out)
             }
-            BearingDynamics::Kc { eq, slots, params } => {
+            BearingDynamics::Kc { eq, slots, params, radial } => {
                 let mut out = BearingOutput { min_film: f64::INFINITY, ..Default::default() };
                 for (k, pad) in eq.pads.iter().enumerate() {
                     let s = &slots[k];
@@ -236,6 +261,7 @@ impl BearingDynamics {
                     out.max_pressure = out.max_pressure.max(pad.loads.max_pressure);
                     let mut rate = rates[k];
                     if pad.unloaded {
+                        radial[k] = 0.0;
                         rates[k] = PadRates::default();
                         let v = pad_values(s, y, &PadRates::default());
                         write_pad_derivatives(s, params, &v, 0.0, 0.0, dy);
@@ -271,6 +297,7 @@ impl BearingDynamics {
                     }
                     rates[k] = rate;
                     let f = f_at(&rate);
+                    radial[k] = f[3];
                     let v = pad_values(s, y, &rate);
                     write_pad_derivatives(s, params, &v, f[2], f[3], dy);
                     out.fx += f[0];
@@ -278,7 +305,7 @@ impl BearingDynamics {
                 }
                 Ok(out)
             }
-            BearingDynamics::Synchronous { x0, y0, f0, k, b, min_film, max_pressure } => {
+            BearingDynamics::Synchronous { x0, y0, f0, k, b, min_film, max_pressure, .. } => {
                 let d = nalgebra::Vector2::new(j.x - *x0, j.y - *y0);
                 let v = nalgebra::Vector2::new(j.vx, j.vy);
                 let f = nalgebra::Vector2::new(f0[0], f0[1]) - *k * d - *b * v;
@@ -289,6 +316,15 @@ impl BearingDynamics {
 }
 
 impl BearingDynamics {
+    /// Each pad's radial film load at the last evaluation [N].
+    pub fn radial_loads(&self) -> &[f64] {
+        match self {
+            BearingDynamics::Nonlinear { radial, .. }
+            | BearingDynamics::Kc { radial, .. }
+            | BearingDynamics::Synchronous { radial, .. } => radial,
+        }
+    }
+
     /// `∂(Fx, Fy)/∂(x, y, ẋ, ẏ)` at the given state (see `Simulation::force_jacobian`).
     pub fn force_jacobian(
         &mut self,

@@ -142,6 +142,8 @@ pub struct Outputs {
     /// Film force on the journal [N].
     pub force: [f64; 2],
     pub pads: Vec<PadState>,
+    /// Each pad's radial film load [N], outward onto its pivot (what the pivot carries).
+    pub pad_loads: Vec<f64>,
     pub min_film: f64,
     pub max_pressure: f64,
 }
@@ -397,6 +399,7 @@ impl Simulation {
             disk: self.state.disk,
             force: [self.last.fx, self.last.fy],
             pads: self.state.pads.clone(),
+            pad_loads: self.bearing.radial_loads().to_vec(),
             min_film: self.last.min_film,
             max_pressure: self.last.max_pressure,
         }
