@@ -3,6 +3,8 @@
 mod coefficients;
 mod fmu;
 mod plot;
+#[cfg(feature = "ros2")]
+mod ros2;
 mod simulate;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -31,6 +33,9 @@ enum Command {
     Modes(simulate::ModesArgs),
     /// Package the time-domain model as an FMI 2.0 or 3.0 co-simulation FMU.
     Fmu(fmu::Args),
+    /// Run the time-domain model as a ROS 2 node (cargo feature `ros2`).
+    #[cfg(feature = "ros2")]
+    Ros2(ros2::Args),
 }
 
 /// Output format of a command.
@@ -83,6 +88,8 @@ where
         Command::Simulate(a) => simulate::simulate(&a),
         Command::Modes(a) => simulate::modes_cmd(&a),
         Command::Fmu(a) => fmu::run(&a),
+        #[cfg(feature = "ros2")]
+        Command::Ros2(a) => ros2::run_node(&a),
     };
     match result {
         Ok(()) => 0,

@@ -91,7 +91,7 @@ pub struct ModesArgs {
 }
 
 /// Bearing, rotor and static load from the file and the options.
-fn setup(a: &RotorArgs) -> Result<(BearingConfig, Bearing, Rotor, [f64; 2]), Failure> {
+pub(super) fn setup(a: &RotorArgs) -> Result<(BearingConfig, Bearing, Rotor, [f64; 2]), Failure> {
     let (cfg, bearing) = load_file(&a.config)?;
     let mut rc: RotorConfig = cfg.rotor.unwrap_or_default();
     if let Some(kind) = a.rotor {
@@ -124,7 +124,7 @@ fn setup(a: &RotorArgs) -> Result<(BearingConfig, Bearing, Rotor, [f64; 2]), Fai
     Ok((cfg, bearing, rotor, load))
 }
 
-fn file_speed(cfg: &BearingConfig, given: Option<f64>) -> Result<f64, Failure> {
+pub(super) fn file_speed(cfg: &BearingConfig, given: Option<f64>) -> Result<f64, Failure> {
     let rpm = given
         .or(cfg.operating.as_ref().map(|o| o.speed_rpm))
         .ok_or_else(|| InputError::new("--speed-rpm", "missing", "a speed in rpm (the file has no operating point)"))?;

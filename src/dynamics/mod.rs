@@ -366,6 +366,11 @@ impl Simulation {
         self.bearing.force_jacobian(omega, &journal, y, &rates)
     }
 
+    /// The film thickness below which a step stops [m].
+    pub fn min_film_limit(&self) -> f64 {
+        self.settings.min_film_fraction * self.clearance
+    }
+
     pub fn kind(&self) -> ModelKind {
         self.kind
     }

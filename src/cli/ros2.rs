@@ -1,0 +1,94 @@
+//! `tiltpad ros2 CONFIG [--namespace /tiltpad] [--rate HZ] [--real-time-factor F | --as-fast-as-possible]`
+
+use super::Failure;
+use super::simulate::{ModelChoice, RotorArgs, file_speed, setup};
+use crate::dynamics::{Inputs, ModelKind, Settings, Simulation, SpeedProfile};
+use crate::error::InputError;
+use crate::ros2::{Options, Pace, run};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    pub rotor: RotorArgs,
+    /// Namespace of the node and its topics.
+    #[arg(long, default_value = "/tiltpad")]
+    pub namespace: String,
+    /// Publications per simulated second (the simulation steps 1/rate between them).
+    #[arg(long, default_value_t = 100.0)]
+    pub rate: f64,
+    /// Simulated seconds per wall second.
+    #[arg(long, default_value_t = 1.0, conflicts_with = "as_fast_as_possible")]
+    pub real_time_factor: f64,
+    /// Step as fast as the model runs (stamps and /clock start at 0).
+    #[arg(long)]
+    pub as_fast_as_possible: bool,
+    /// Stop after this much simulated time [s] (default: run until SIGINT/SIGTERM).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Start speed [rpm] (default: the file's).
+    #[arg(long, allow_negative_numbers = true)]
+    pub speed_rpm: Option<f64>,
+    #[arg(long, value_enum, default_value_t = ModelChoice::Nonlinear)]
+    pub model: ModelChoice,
+    /// DDS discovery on 127.0.0.1 only (the domain is ROS_DOMAIN_ID, default 0).
+    #[arg(long)]
+    pub loopback: bool,
+}
+
+pub fn run_node(a: &Args) -> Result<(), Failure> {
+    let positive = |field: &str, v: f64| {
+        if v.is_finite() && v > 0.0 { Ok(v) } else { Err(InputError::new(field, v, "a finite value > 0")) }
+    };
+    positive("--rate", a.rate)?;
+    if !a.as_fast_as_possible {
+        positive("--real-time-factor", a.real_time_factor)?;
+    }
+    if let Some(d) = a.duration {
+        positive("--duration", d)?;
+    }
+    if !a.namespace.starts_with('/') {
+        return Err(InputError::new("--namespace", &a.namespace, "an absolute ROS namespace such as /tiltpad").into());
+    }
+    let domain_id = match std::env::var("ROS_DOMAIN_ID") {
+        Ok(s) if !s.is_empty() => s
+            .parse::<u16>()
+            .ok()
+            .filter(|d| *d <= 232)
+            .ok_or_else(|| InputError::new("ROS_DOMAIN_ID", s, "an integer in 0..=232"))?,
+        _ => 0,
+    };
+    let (cfg, bearing, rotor, load) = setup(&a.rotor)?;
+    let rpm = file_speed(&cfg, a.speed_rpm)?;
+    let kind = match a.model {
+        ModelChoice::Nonlinear => ModelKind::Nonlinear,
+        ModelChoice::Kc => ModelKind::Kc,
+        ModelChoice::Synchronous => ModelKind::Synchronous,
+    };
+    let name = bearing.name.clone();
+    let radius = bearing.radius;
+    let speed = SpeedProfile::constant_rpm(rpm)?;
+    let inputs = Inputs { speed, static_load: load, external: [0.0, 0.0], harmonics: vec![] };
+    let sim =
+        Simulation::new(bearing, rotor, kind, inputs, Settings::default()).map_err(|e| Failure::Io(e.to_string()))?;
+    let options = Options {
+        namespace: a.namespace.clone(),
+        rate: a.rate,
+        pace: if a.as_fast_as_possible { Pace::AsFastAsPossible } else { Pace::RealTime(a.real_time_factor) },
+        duration: a.duration,
+        loopback: a.loopback,
+        domain_id,
+        bearing_name: name,
+        // Surface speed up to 200 m/s; forces up to 100 times the static load (at least 1 kN).
+        max_speed: 200.0 / radius,
+        max_force: (100.0 * load[0].hypot(load[1])).max(1e3),
+    };
+    let summary = run(sim, &options).map_err(Failure::Io)?;
+    eprintln!(
+        "tiltpad ros2: {:.4} s simulated in {:.3} s wall time, {} publications{}",
+        summary.sim_time,
+        summary.wall_time,
+        summary.published,
+        summary.stopped.map_or(String::new(), |s| format!("; stopped: {s}"))
+    );
+    Ok(())
+}
