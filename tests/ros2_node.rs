@@ -1,10 +1,10 @@
 //! The ROS 2 node against real peers in separate processes, on loopback, each test in its own
 //! ROS_DOMAIN_ID: rclpy (Jazzy, rmw_fastrtps) sees the node and its typed topics, receives state,
 //! commands the speed and sees the state follow, records a rosbag2 that rosbags reads back;
-//! refused commands go to /rosout and the node keeps running; a film collapse is an ERROR
-//! diagnostic and the node stays up until SIGINT; cyclonedds (a second DDS vendor) receives the
-//! pads; every message struct serialises byte for byte like rosbags. Feature `ros2`; the peers
-//! come from `tests/python/requirements-ros2.txt` (installed by `.ci/run`).
+//! refused commands go to /rosout and the node keeps running; the rate is a ROS parameter; a film
+//! collapse is an ERROR diagnostic and the node stays up until SIGTERM; cyclonedds (a second DDS
+//! vendor) receives the state topics; every message struct serialises byte for byte like rosbags.
+//! Feature `ros2`; the peers come from `tests/python/requirements-ros2.txt` (installed by `.ci/run`).
 #![cfg(feature = "ros2")]
 
 mod common;
@@ -59,8 +59,12 @@ impl NodeProcess {
     }
 
     /// SIGINT, then the exit status and the node's stderr.
-    fn interrupt(mut self) -> (i32, String) {
-        let _ = Command::new("kill").args(["-INT", &self.child.id().to_string()]).status();
+    fn interrupt(self) -> (i32, String) {
+        self.signal("-INT")
+    }
+
+    fn signal(mut self, signal: &str) -> (i32, String) {
+        let _ = Command::new("kill").args([signal, &self.child.id().to_string()]).status();
         let t0 = Instant::now();
         while self.alive() && t0.elapsed() < Duration::from_secs(15) {
             std::thread::sleep(Duration::from_millis(50));
@@ -116,7 +120,7 @@ fn rclpy_sees_the_node_gets_state_commands_the_speed_and_records_a_bag() {
 }
 
 #[test]
-fn refused_commands_are_logged_on_rosout_and_the_node_keeps_running() {
+fn refused_commands_are_logged_on_rosout_the_node_keeps_running_and_parameters_retune_it() {
     let d = domain(1);
     let mut node = NodeProcess::start(d, "refusals");
     let (ok, text) = peer(d, &["refusals", "/tiltpad"]);
@@ -128,12 +132,12 @@ fn refused_commands_are_logged_on_rosout_and_the_node_keeps_running() {
 }
 
 #[test]
-fn a_film_collapse_is_an_error_diagnostic_and_the_node_stays_up_until_sigint() {
+fn a_film_collapse_is_an_error_diagnostic_and_the_node_stays_up_until_sigterm() {
     let d = domain(2);
     let mut node = NodeProcess::start(d, "collapse");
     let (ok, text) = peer(d, &["collapse", "/tiltpad"]);
     assert!(node.alive(), "the node exited after the collapse");
-    let (code, log) = node.interrupt();
+    let (code, log) = node.signal("-TERM");
     assert!(ok, "rclpy peer:\n{text}\nnode:\n{log}");
     let r = last_json(&text);
     println!("collapse: {r}");
@@ -143,7 +147,7 @@ fn a_film_collapse_is_an_error_diagnostic_and_the_node_stays_up_until_sigint() {
 }
 
 #[test]
-fn cyclonedds_receives_the_pads_topic() {
+fn cyclonedds_receives_the_state_topics() {
     let d = domain(3);
     let node = NodeProcess::start(d, "cyclone");
     let (ok, text) = peer(d, &["cyclone", "/tiltpad"]);

@@ -565,7 +565,7 @@ fn rhs(ctx: &mut RhsContext, t: f64, y: &[f64], dy: &mut [f64]) -> Result<Bearin
     let out = ctx.bearing.evaluate(omega, &j, pads_y, pads_dy, ctx.rates)?;
     if out.min_film < ctx.min_film {
         return Err(SolveError::FilmCollapse {
-            detail: format!("the minimum film fell to {:.4e} m, below the limit {:.4e} m", out.min_film, ctx.min_film),
+            detail: format!("the minimum film fell below its limit of {:.4e} m", ctx.min_film),
         });
     }
     let mut f_ext = ctx.inputs.external;

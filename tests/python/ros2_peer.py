@@ -85,21 +85,53 @@ if mode == "cyclone":
         velocity: sequence[float64]
         effort: sequence[float64]
 
+    @dataclass
+    class Point(IdlStruct, typename="geometry_msgs::msg::dds_::Point_"):
+        x: float64
+        y: float64
+        z: float64
+
+    @dataclass
+    class PointStamped(IdlStruct, typename="geometry_msgs::msg::dds_::PointStamped_"):
+        header: Header
+        point: Point
+
+    @dataclass
+    class Vector3(IdlStruct, typename="geometry_msgs::msg::dds_::Vector3_"):
+        x: float64
+        y: float64
+        z: float64
+
+    @dataclass
+    class Wrench(IdlStruct, typename="geometry_msgs::msg::dds_::Wrench_"):
+        force: Vector3
+        torque: Vector3
+
+    @dataclass
+    class WrenchStamped(IdlStruct, typename="geometry_msgs::msg::dds_::WrenchStamped_"):
+        header: Header
+        wrench: Wrench
+
     ns = sys.argv[2]
     dp = DomainParticipant(int(os.environ["ROS_DOMAIN_ID"]))
-    topic = Topic(dp, f"rt{ns}/pads", JointState)
-    reader = DataReader(dp, topic, qos=Qos(Policy.Reliability.Reliable(0), Policy.Durability.TransientLocal,
-                                           Policy.History.KeepLast(10)))
-    got, t0 = [], time.time()
-    while time.time() - t0 < 30 and len(got) < 20:
-        got += reader.take(N=50)
+    qos = Qos(Policy.Reliability.Reliable(0), Policy.Durability.TransientLocal, Policy.History.KeepLast(10))
+    readers = {name: DataReader(dp, Topic(dp, f"rt{ns}/{name}", ty), qos=qos)
+               for name, ty in [("pads", JointState), ("journal/position", PointStamped), ("bearing_force", WrenchStamped)]}
+    got, t0 = {name: [] for name in readers}, time.time()
+    while time.time() - t0 < 30 and min(len(v) for v in got.values()) < 20:
+        for name, r in readers.items():
+            got[name] += r.take(N=50)
         time.sleep(0.05)
-    if len(got) < 20:
-        fail(f"cyclonedds received {len(got)} JointState samples in 30 s")
-    last = got[-1]
+    counts = {name: len(v) for name, v in got.items()}
+    if min(counts.values()) < 20:
+        fail(f"cyclonedds received {counts} samples in 30 s")
+    last = got["pads"][-1]
     if list(last.name)[:1] != ["pad_1"] or not all(math.isfinite(v) for v in last.position):
         fail(f"bad sample {last}")
-    done({"samples": len(got), "names": list(last.name), "frame": last.header.frame_id})
+    fx = got["bearing_force"][-1].wrench.force.x
+    if not (fx < 0 and got["journal/position"][-1].point.x > 0):
+        fail(f"the film must push back against the load: force {fx}, journal {got['journal/position'][-1]}")
+    done({"samples": counts, "names": list(last.name), "frame": last.header.frame_id, "force_x": fx})
 
 import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
@@ -235,7 +267,31 @@ if mode == "refusals":
     if not spin_until(lambda: len(received["pads"]) >= n0 + 10, 30):
         fail("the node stopped publishing after the refused commands")
     levels = [diag_values(d)[0] for d in received["diagnostics"]]
-    done({"refusals": refusals(), "still_publishing": True, "levels": sorted(set(levels))})
+    # Runtime settings are ROS parameters: the rate sets the simulated time between samples.
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+
+    client = AsyncParameterClient(peer, f"{ns}/bearing")
+    if not client.wait_for_services(timeout_sec=20):
+        fail("no parameter services on the node")
+
+    def set_rate(value):
+        fut = client.set_parameters([Parameter("rate", Parameter.Type.DOUBLE, value)])
+        rclpy.spin_until_future_complete(peer, fut, timeout_sec=10)
+        return fut.result().results[0]
+
+    bad = set_rate(-1.0)
+    good = set_rate(25.0)
+    if bad.successful or not good.successful:
+        fail(f"set rate: -1 -> {bad}, 25 -> {good}")
+    n0 = len(received["pads"])
+    spin_until(lambda: len(received["pads"]) >= n0 + 15, 30)
+    stamps = [p.header.stamp.sec + 1e-9 * p.header.stamp.nanosec for p in received["pads"][-8:]]
+    gaps = [round(b - a, 6) for a, b in zip(stamps, stamps[1:])]
+    if not all(abs(g - 0.04) < 1e-6 for g in gaps):
+        fail(f"after rate = 25 Hz the samples are {gaps} s apart")
+    done({"refusals": refusals(), "still_publishing": True, "levels": sorted(set(levels)),
+          "rate_refused": bad.reason, "gaps_after_rate_25": gaps[:3]})
 
 if mode == "collapse":
     spin_until(lambda: load_pub.get_subscription_count() > 0, 10)
