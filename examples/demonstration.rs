@@ -11,6 +11,10 @@
 //!     a small kick, and the growth or decay of the whirl.
 //!
 //! Run: `cargo run --release --example demonstration [OUTPUT_DIR]` (default `demonstration/`).
+//! With the `rerun` feature, `-- --rerun spawn|connect[=URL]|save=FILE.rrd` also streams the
+//! subsynchronous case and the near-threshold case, the three models side by side (one recording
+//! per case; `save=demo.rrd` writes `demo-subsynchronous.rrd` and `demo-threshold.rrd`):
+//! `cargo run --release --features rerun --example demonstration -- --rerun save=demo.rrd`.
 
 use plotters::prelude::*;
 use std::f64::consts::PI;
@@ -25,8 +29,56 @@ const MODELS: [(ModelKind, &str, RGBColor); 3] = [
     (ModelKind::Synchronous, "synchronous", RGBColor(214, 39, 40)),
 ];
 
+/// A Rerun recording per case, when asked for.
+#[cfg(feature = "rerun")]
+fn streamer(
+    target: &Option<tiltpad::rerun::Target>,
+    case: &str,
+    bearing: &tiltpad::geometry::Bearing,
+    eq: &tiltpad::equilibrium::Equilibrium,
+) -> Result<Option<tiltpad::rerun::Streamer>, String> {
+    use tiltpad::rerun::{Streamer, Target};
+    let Some(t) = target else { return Ok(None) };
+    let t = match t {
+        Target::Save(p) => {
+            let stem = p.to_string_lossy().trim_end_matches(".rrd").to_string();
+            Target::Save(format!("{stem}-{case}.rrd").into())
+        }
+        other => other.clone(),
+    };
+    let warn = 3.0 * 0.02 * bearing.clearance;
+    Streamer::new(&t, bearing, [eq.x, eq.y], &["nonlinear", "kc", "synchronous"], 4, warn).map(Some)
+}
+
+#[cfg(feature = "rerun")]
+fn log_state(s: &mut Option<tiltpad::rerun::Streamer>, run: usize, sim: &Simulation) {
+    if let Some(s) = s.as_mut() {
+        let p = s.wants_pressures(run).then(|| sim.pressure_fields());
+        s.log(run, &sim.outputs(), p.as_deref());
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out_dir = std::path::PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "demonstration".into()));
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut positional = Vec::new();
+    let mut rerun_arg: Option<String> = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        if a == "--rerun" {
+            rerun_arg = it.next().cloned();
+        } else if let Some(v) = a.strip_prefix("--rerun=") {
+            rerun_arg = Some(v.to_string());
+        } else {
+            positional.push(a.clone());
+        }
+    }
+    #[cfg(feature = "rerun")]
+    let target = rerun_arg.as_deref().map(tiltpad::rerun::Target::parse).transpose()?;
+    #[cfg(not(feature = "rerun"))]
+    if rerun_arg.is_some() {
+        return Err("--rerun needs the rerun feature: cargo run --release --features rerun --example demonstration -- --rerun ...".into());
+    }
+    let out_dir = std::path::PathBuf::from(positional.first().cloned().unwrap_or_else(|| "demonstration".into()));
     std::fs::create_dir_all(&out_dir)?;
     let path = format!("{}/examples/five-pad-jeffcott.json", env!("CARGO_MANIFEST_DIR"));
     let (cfg, bearing) = tiltpad::config::load_file(std::path::Path::new(&path))?;
@@ -77,7 +129,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let amplitude = 500.0;
         let mut traces = Vec::new();
         let mut amps = Vec::new();
-        for (kind, name, colour) in MODELS {
+        #[cfg(feature = "rerun")]
+        let mut stream = if file == "forced_subsynchronous.svg" {
+            streamer(&target, "subsynchronous", &bearing, &eq)?
+        } else {
+            None
+        };
+        for (run, (kind, name, colour)) in MODELS.into_iter().enumerate() {
             let h = HarmonicForce { axis: 0, amplitude, frequency: f, phase: 0.0 };
             let inputs = Inputs {
                 speed: SpeedProfile::Constant(omega),
@@ -94,6 +152,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let (mut c, mut s, mut n) = (0.0, 0.0, 0);
             while sim.state().time < total {
                 sim.step(dt)?;
+                #[cfg(feature = "rerun")]
+                log_state(&mut stream, run, &sim);
+                let _ = run;
                 let t = sim.state().time;
                 let x = sim.state().disk.unwrap()[0] - x0;
                 trace.push((t, x * 1e6));
@@ -113,13 +174,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!("      {name:>14}: {:.3} µm ({:+.1} % vs nonlinear)", a * 1e6, 100.0 * (a / amps[0] - 1.0));
         }
         plot(&out_dir.join(file), &format!("disk x, force at {f:.1} Hz ({label})"), &traces)?;
+        #[cfg(feature = "rerun")]
+        if let Some(s) = stream.as_ref() {
+            s.finish();
+        }
     }
 
     // (b) stability near threshold.
     let q = 0.5 * (q_kc + q_sync);
     println!("\n(b) cross-coupling Q = {q:.4e} N/m, between the two thresholds; disk kicked by 5 µm");
     let mut traces = Vec::new();
-    for (kind, name, colour) in MODELS {
+    #[cfg(feature = "rerun")]
+    let mut stream = streamer(&target, "threshold", &bearing, &eq)?;
+    for (run, (kind, name, colour)) in MODELS.into_iter().enumerate() {
         let mut r = rotor;
         r.cross_coupling = q;
         let inputs = Inputs {
@@ -137,6 +204,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut trace = Vec::new();
         while sim.state().time < 3.0 {
             sim.step(dt)?;
+            #[cfg(feature = "rerun")]
+            log_state(&mut stream, run, &sim);
+            let _ = run;
             trace.push((sim.state().time, (sim.state().disk.unwrap()[0] - x0) * 1e6));
         }
         // Envelope: largest |x| in the first and last 0.3 s.
@@ -149,6 +219,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         traces.push((name, colour, trace));
     }
     plot(&out_dir.join("stability_near_threshold.svg"), &format!("disk x after a kick, Q = {q:.3e} N/m"), &traces)?;
+    #[cfg(feature = "rerun")]
+    if let Some(s) = stream.as_ref() {
+        s.finish();
+    }
     println!("\nplots written to {}/", out_dir.display());
     Ok(())
 }

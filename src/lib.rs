@@ -41,6 +41,8 @@ pub mod flow;
 pub mod geometry;
 pub mod model;
 pub mod reduction;
+#[cfg(feature = "rerun")]
+pub mod rerun;
 #[cfg(feature = "ros2")]
 pub mod ros2;
 pub mod single_pad;

@@ -75,7 +75,7 @@ fn kind_attributes(v: &Variable, version: Version) -> String {
     let (var, init) = match v.causality {
         Causality::Independent => ("continuous", None),
         Causality::Parameter => ("fixed", Some("exact")),
-        Causality::Input => (if v.ty == Type::Int { "discrete" } else { "continuous" }, None),
+        Causality::Input => (if v.ty == Type::Float { "continuous" } else { "discrete" }, None),
         Causality::Output => ("continuous", Some("calculated")),
     };
     let _ = version;
@@ -102,6 +102,15 @@ fn type_attributes(v: &Variable) -> String {
         s.push_str(" min=\"1\" max=\"3\"");
     }
     s
+}
+
+/// XML type element names (FMI 2, FMI 3).
+fn type_names(t: Type) -> (&'static str, &'static str) {
+    match t {
+        Type::Float => ("Real", "Float64"),
+        Type::Int => ("Integer", "Int32"),
+        Type::Str => ("String", "String"),
+    }
 }
 
 /// The generated modelDescription.xml.
@@ -147,8 +156,24 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
         let d = escape(&v.description);
         let t = type_attributes(v);
         match setup.version {
+            Version::Fmi2 if v.ty == Type::Str => {
+                let _ = writeln!(
+                    out,
+                    "    <ScalarVariable name=\"{}\" valueReference=\"{}\" {kind} description=\"{d}\">\n      <String start=\"\"/>\n    </ScalarVariable>",
+                    escape(&v.name),
+                    v.vr
+                );
+            }
+            Version::Fmi3 if v.ty == Type::Str => {
+                let _ = writeln!(
+                    out,
+                    "    <String name=\"{}\" valueReference=\"{}\" {kind} description=\"{d}\">\n      <Start value=\"\"/>\n    </String>",
+                    escape(&v.name),
+                    v.vr
+                );
+            }
             Version::Fmi2 => {
-                let ty = if v.ty == Type::Int { "Integer" } else { "Real" };
+                let ty = type_names(v.ty).0;
                 let _ = writeln!(
                     out,
                     "    <ScalarVariable name=\"{}\" valueReference=\"{}\" {kind} description=\"{d}\">\n      <{ty}{t}/>\n    </ScalarVariable>",
@@ -157,7 +182,7 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
                 );
             }
             Version::Fmi3 => {
-                let ty = if v.ty == Type::Int { "Int32" } else { "Float64" };
+                let ty = type_names(v.ty).1;
                 let head = format!(
                     "    <{ty} name=\"{}\" valueReference=\"{}\" {kind} description=\"{d}\"{t}",
                     escape(&v.name),

@@ -258,8 +258,19 @@ pub extern "C" fn fmi2GetBoolean(c: Component, _vr: *const Vr, n: usize, _value:
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2GetString(c: Component, _vr: *const Vr, n: usize, _value: *mut *const c_char) -> c_int {
-    no_variables(c, "fmi2GetString", n, "String")
+pub unsafe extern "C" fn fmi2GetString(c: Component, vr: *const Vr, n: usize, value: *mut *const c_char) -> c_int {
+    guarded(c, "fmi2GetString", st(Status::Error), |inst| {
+        let (Some(vrs), Some(out)) = (unsafe { (slice(vr, n), slice_mut(value, n)) }) else {
+            return st(inst.error("fmi2GetString: vr or value is NULL"));
+        };
+        match inst.get_strings("fmi2GetString", vrs) {
+            Ok(ptrs) => {
+                out.copy_from_slice(&ptrs);
+                st(Status::Ok)
+            }
+            Err(s) => st(s),
+        }
+    })
 }
 
 unsafe fn set_values(c: Component, func: &str, ty: Type, vr: *const Vr, n: usize, values: Option<Vec<f64>>) -> c_int {
@@ -288,8 +299,17 @@ pub extern "C" fn fmi2SetBoolean(c: Component, _vr: *const Vr, n: usize, _value:
 }
 
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi2SetString(c: Component, _vr: *const Vr, n: usize, _value: *const *const c_char) -> c_int {
-    no_variables(c, "fmi2SetString", n, "String")
+pub unsafe extern "C" fn fmi2SetString(c: Component, vr: *const Vr, n: usize, value: *const *const c_char) -> c_int {
+    guarded(c, "fmi2SetString", st(Status::Error), |inst| {
+        let (Some(vrs), Some(ptrs)) = (unsafe { (slice(vr, n), slice(value, n)) }) else {
+            return st(inst.error("fmi2SetString: vr or value is NULL"));
+        };
+        let values: Option<Vec<&str>> = ptrs.iter().map(|&p| unsafe { c_str(p) }).collect();
+        match values {
+            Some(v) => st(inst.set_strings("fmi2SetString", vrs, &v)),
+            None => st(inst.error("fmi2SetString: a value is NULL or not UTF-8")),
+        }
+    })
 }
 
 #[unsafe(no_mangle)]

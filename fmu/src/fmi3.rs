@@ -280,7 +280,6 @@ no_variables! {
     fmi3GetInt64(values: *mut i64, n: usize) "Int64";
     fmi3GetUInt64(values: *mut u64, n: usize) "UInt64";
     fmi3GetBoolean(values: *mut Bool, n: usize) "Boolean";
-    fmi3GetString(values: *mut *const c_char, n: usize) "String";
     fmi3GetBinary(sizes: *mut usize, values: *mut *const u8, n: usize) "Binary";
     fmi3GetClock(values: *mut Bool) "Clock";
     fmi3SetFloat32(values: *const f32, n: usize) "Float32";
@@ -292,9 +291,56 @@ no_variables! {
     fmi3SetInt64(values: *const i64, n: usize) "Int64";
     fmi3SetUInt64(values: *const u64, n: usize) "UInt64";
     fmi3SetBoolean(values: *const Bool, n: usize) "Boolean";
-    fmi3SetString(values: *const *const c_char, n: usize) "String";
     fmi3SetBinary(sizes: *const usize, values: *const *const u8, n: usize) "Binary";
     fmi3SetClock(values: *const Bool) "Clock";
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetString(
+    inst: Inst,
+    vr: *const Vr,
+    nvr: usize,
+    values: *mut *const c_char,
+    n: usize,
+) -> c_int {
+    guarded(inst, "fmi3GetString", st(Status::Error), |i| {
+        let (Some(vrs), Some(out)) = (unsafe { (slice(vr, nvr), slice_mut(values, n)) }) else {
+            return st(i.error("fmi3GetString: valueReferences or values is NULL"));
+        };
+        if n != nvr {
+            return st(i.error(&format!("fmi3GetString: nValues {n} for {nvr} scalar strings")));
+        }
+        match i.get_strings("fmi3GetString", vrs) {
+            Ok(ptrs) => {
+                out.copy_from_slice(&ptrs);
+                st(Status::Ok)
+            }
+            Err(s) => st(s),
+        }
+    })
+}
+
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetString(
+    inst: Inst,
+    vr: *const Vr,
+    nvr: usize,
+    values: *const *const c_char,
+    n: usize,
+) -> c_int {
+    guarded(inst, "fmi3SetString", st(Status::Error), |i| {
+        let (Some(vrs), Some(ptrs)) = (unsafe { (slice(vr, nvr), slice(values, n)) }) else {
+            return st(i.error("fmi3SetString: valueReferences or values is NULL"));
+        };
+        if n != nvr {
+            return st(i.error(&format!("fmi3SetString: nValues {n} for {nvr} scalar strings")));
+        }
+        let v: Option<Vec<&str>> = ptrs.iter().map(|&p| unsafe { c_str(p) }).collect();
+        match v {
+            Some(v) => st(i.set_strings("fmi3SetString", vrs, &v)),
+            None => st(i.error("fmi3SetString: a value is NULL or not UTF-8")),
+        }
+    })
 }
 
 /// The inputs an output depends on directly, as value references.

@@ -129,6 +129,8 @@ pub struct Instance {
     pub terminated: bool,
     /// FMI 2 fmi2SetupExperiment arguments, used at fmi2EnterInitializationMode.
     pub experiment: (Option<f64>, f64, Option<f64>),
+    /// Strings handed to the host by the last GetString (valid until the next call).
+    strings: Vec<std::ffi::CString>,
 }
 
 /// Run an exported function's body on its instance: null check, panic guard, error logging.
@@ -221,6 +223,11 @@ impl Instance {
             Ok(x) => x,
             Err(e) => return fail(format!("bad resources: {e}")),
         };
+        if setup.rerun && !cfg!(feature = "rerun") {
+            return fail(
+                "the resources declare rerun_target but this binary was built without the rerun feature".into(),
+            );
+        }
         if setup.version != version {
             return fail(format!("the resources are those of an FMI {:?} FMU", setup.version));
         }
@@ -250,6 +257,7 @@ impl Instance {
             stop_time: None,
             terminated: false,
             experiment: (None, 0.0, None),
+            strings: Vec::new(),
         });
         inst.event(&format!(
             "instantiated: {} coupling, {} pads",
@@ -441,6 +449,48 @@ impl Instance {
         }
         if k != values.len() {
             return self.error(&format!("{func}: nValues {} does not match the {k} values given", values.len()));
+        }
+        Status::Ok
+    }
+
+    /// String values (the pointers stay valid until the next call on this instance).
+    pub fn get_strings(&mut self, func: &str, vrs: &[u32]) -> Result<Vec<*const c_char>, Status> {
+        use Phase::*;
+        if !self.allowed(func, &[Initialization, Stepping, Discarded, Terminated, Error]) {
+            return Err(Status::Error);
+        }
+        let mut out = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            match self.variable(vr) {
+                Some(v) if v.ty == Type::Str => {
+                    out.push(CString::new(self.model.rerun_target.replace('\0', "")).unwrap_or_default())
+                }
+                Some(v) => {
+                    let msg = format!("{func}: {} (value reference {vr}) is not a String", v.name);
+                    return Err(self.error(&msg));
+                }
+                None => return Err(self.error(&format!("{func}: no variable with value reference {vr}"))),
+            }
+        }
+        self.strings = out;
+        Ok(self.strings.iter().map(|c| c.as_ptr()).collect())
+    }
+
+    pub fn set_strings(&mut self, func: &str, vrs: &[u32], values: &[&str]) -> Status {
+        use Phase::*;
+        if !self.allowed(func, &[Instantiated, Initialization]) {
+            return Status::Error;
+        }
+        for (&vr, value) in vrs.iter().zip(values) {
+            let Some(v) = self.variable(vr).cloned() else {
+                return self.error(&format!("{func}: no variable with value reference {vr}"));
+            };
+            if v.ty != Type::Str {
+                return self.error(&format!("{func}: {} is not a String", v.name));
+            }
+            if let Err(e) = self.model.set_string(v.field, &v.name, value) {
+                return self.error(&format!("{func}: {e}"));
+            }
         }
         Status::Ok
     }

@@ -65,6 +65,10 @@ pub struct Model {
     pending: bool,
     /// The force Jacobian at the current state (a host asks for it one column at a time).
     jacobian: Option<[[f64; 4]; 2]>,
+    /// `rerun_target` (empty: off).
+    pub rerun_target: String,
+    #[cfg(feature = "rerun")]
+    stream: Option<tiltpad::rerun::Streamer>,
 }
 
 fn err(field: &str, value: impl std::fmt::Display, allowed: &str) -> String {
@@ -102,6 +106,9 @@ impl Model {
             sim: None,
             pending: false,
             jacobian: None,
+            rerun_target: String::new(),
+            #[cfg(feature = "rerun")]
+            stream: None,
         }
     }
 
@@ -216,6 +223,22 @@ impl Model {
         Ok(())
     }
 
+    /// Set a string parameter (only `rerun_target`); checked when the simulation is built.
+    pub fn set_string(&mut self, field: Field, name: &str, value: &str) -> Result<(), String> {
+        match field {
+            Field::RerunTarget => {
+                #[cfg(feature = "rerun")]
+                if !value.is_empty() {
+                    tiltpad::rerun::Target::parse(value).map_err(|e| e.to_string())?;
+                }
+                self.rerun_target = value.to_string();
+                self.sim = None;
+                Ok(())
+            }
+            _ => Err(format!("{name} is not a string")),
+        }
+    }
+
     /// Set dΩ/dt for the coming step (the speed ramps linearly from the value set).
     pub fn set_speed_rate(&mut self, rate: f64) -> Result<(), String> {
         if !rate.is_finite() {
@@ -231,6 +254,8 @@ impl Model {
         if self.sim.is_none() {
             self.sim = Some(self.build()?);
             self.pending = true;
+            #[cfg(feature = "rerun")]
+            self.open_stream()?;
         }
         if self.pending {
             self.jacobian = None;
@@ -305,11 +330,41 @@ impl Model {
             self.apply_inputs(false).map_err(StepStop::Input)?;
         }
         let sim = self.sim.as_mut().expect("built above");
-        match sim.step(h) {
+        let result = sim.step(h);
+        #[cfg(feature = "rerun")]
+        if let Some(s) = self.stream.as_mut() {
+            let sim = self.sim.as_ref().expect("built above");
+            if let Err(e) = &result {
+                s.event(sim.state().time, "ERROR", &e.to_string());
+            }
+            let p = s.wants_pressures(0).then(|| sim.pressure_fields());
+            s.log(0, &sim.outputs(), p.as_deref());
+        }
+        match result {
             Ok(()) => Ok(()),
             Err(SimError::Input(e)) => Err(StepStop::Input(e.to_string())),
             Err(SimError::Stopped { time, reason }) => Err(StepStop::Stopped { time, reason }),
         }
+    }
+
+    /// Open the Rerun stream named by `rerun_target` (nothing when it is empty).
+    #[cfg(feature = "rerun")]
+    fn open_stream(&mut self) -> Result<(), String> {
+        self.stream = None;
+        if self.rerun_target.is_empty() {
+            return Ok(());
+        }
+        let target = tiltpad::rerun::Target::parse(&self.rerun_target).map_err(|e| e.to_string())?;
+        let sim = self.sim.as_ref().ok_or("no simulation")?;
+        let mut cfg = self.config.clone();
+        cfg.lubricant.viscosity = self.params.viscosity;
+        let bearing = cfg.validate().map_err(|e| e.to_string())?;
+        let eq = sim.equilibrium();
+        let s =
+            tiltpad::rerun::Streamer::new(&target, &bearing, [eq.x, eq.y], &["fmu"], 1, 3.0 * sim.min_film_limit())?;
+        s.finish();
+        self.stream = Some(s);
+        Ok(())
     }
 
     /// Simulation time [s] (0 at initialisation).

@@ -51,6 +51,7 @@ pub fn setup_for(config_text: &str, coupling: Coupling, version: Version) -> Res
     Ok(Setup {
         coupling,
         version,
+        rerun: cfg!(feature = "rerun"),
         pads: bearing.pads.len(),
         starts: Starts {
             speed: op.omega,

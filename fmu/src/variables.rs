@@ -48,6 +48,8 @@ pub enum Type {
     Float,
     /// Integer (FMI 2) / Int32 (FMI 3).
     Int,
+    /// String (both).
+    Str,
 }
 
 /// What a variable is, independent of its FMI spelling.
@@ -64,6 +66,7 @@ pub enum Field {
     Model,
     RelativeTolerance,
     MinFilmFraction,
+    RerunTarget,
     Speed,
     ExternalForceX,
     ExternalForceY,
@@ -112,6 +115,9 @@ pub struct Setup {
     pub pads: usize,
     /// Start values of the parameters and inputs, from the bearing file.
     pub starts: Starts,
+    /// The binary streams to Rerun (built with the `rerun` feature): a `rerun_target` parameter.
+    #[serde(default)]
+    pub rerun: bool,
 }
 
 /// Start values taken from the bearing file (and, for a bearing FMU, its static equilibrium).

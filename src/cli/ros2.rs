@@ -33,6 +33,11 @@ pub struct Args {
     /// DDS discovery on 127.0.0.1 only (the domain is ROS_DOMAIN_ID, default 0).
     #[arg(long)]
     pub loopback: bool,
+    /// Stream the run to Rerun: spawn, connect[=URL] or save=FILE.rrd (cargo feature `rerun`),
+    /// every published state.
+    #[cfg(feature = "rerun")]
+    #[arg(long)]
+    pub rerun: Option<String>,
 }
 
 pub fn run_node(a: &Args) -> Result<(), Failure> {
@@ -65,6 +70,8 @@ pub fn run_node(a: &Args) -> Result<(), Failure> {
         ModelChoice::Synchronous => ModelKind::Synchronous,
     };
     let name = bearing.name.clone();
+    #[cfg(feature = "rerun")]
+    let rerun_bearing = bearing.clone();
     let radius = bearing.radius;
     let speed = SpeedProfile::constant_rpm(rpm)?;
     let inputs = Inputs { speed, static_load: load, external: [0.0, 0.0], harmonics: vec![] };
@@ -82,7 +89,32 @@ pub fn run_node(a: &Args) -> Result<(), Failure> {
         max_speed: 200.0 / radius,
         max_force: (100.0 * load[0].hypot(load[1])).max(1e3),
     };
-    let summary = run(sim, &options).map_err(Failure::Io)?;
+    #[cfg(feature = "rerun")]
+    let mut stream = match &a.rerun {
+        Some(t) => {
+            let target = crate::rerun::Target::parse(t)?;
+            let eq = sim.equilibrium();
+            let warn = 3.0 * sim.min_film_limit();
+            let name = format!("{kind:?}").to_lowercase();
+            Some(
+                crate::rerun::Streamer::new(&target, &rerun_bearing, [eq.x, eq.y], &[name.as_str()], 1, warn)
+                    .map_err(Failure::Io)?,
+            )
+        }
+        None => None,
+    };
+    let mut on_state = |_sim: &Simulation| {
+        #[cfg(feature = "rerun")]
+        if let Some(s) = stream.as_mut() {
+            let p = s.wants_pressures(0).then(|| _sim.pressure_fields());
+            s.log(0, &_sim.outputs(), p.as_deref());
+        }
+    };
+    let summary = run(sim, &options, &mut on_state).map_err(Failure::Io)?;
+    #[cfg(feature = "rerun")]
+    if let Some(s) = stream.as_ref() {
+        s.finish();
+    }
     eprintln!(
         "tiltpad ros2: {:.4} s simulated in {:.3} s wall time, {} publications{}",
         summary.sim_time,

@@ -77,6 +77,15 @@ pub struct SimulateArgs {
     /// Relative tolerance of the integrator.
     #[arg(long, default_value_t = 1e-6)]
     pub rtol: f64,
+    /// Stream the run to Rerun: spawn, connect[=URL] or save=FILE.rrd (cargo feature `rerun`).
+    #[cfg(feature = "rerun")]
+    #[arg(long)]
+    pub rerun: Option<String>,
+    /// States streamed to Rerun per simulated second (decimates the output rows; pressure fields
+    /// at a tenth of it).
+    #[cfg(feature = "rerun")]
+    #[arg(long, default_value_t = 1000.0)]
+    pub rerun_rate: f64,
 }
 
 #[derive(clap::Args, Debug)]
@@ -156,6 +165,8 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
         ModelChoice::Synchronous => ModelKind::Synchronous,
     };
     let n_pads = bearing.pads.len();
+    #[cfg(feature = "rerun")]
+    let sim_bearing = bearing.clone();
     let mut settings = Settings::default();
     settings.tolerances.rtol = a.rtol;
     let inputs = Inputs { speed, static_load: load, external: [0.0, 0.0], harmonics };
@@ -195,6 +206,26 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
         writeln!(out, ",{:.6e}", o.min_film)
     };
     row(&sim, &mut *out).map_err(io)?;
+    #[cfg(feature = "rerun")]
+    let mut stream = match &a.rerun {
+        Some(t) => {
+            let target = crate::rerun::Target::parse(t)?;
+            if !(a.rerun_rate.is_finite() && a.rerun_rate > 0.0) {
+                return Err(InputError::new("--rerun-rate", a.rerun_rate, "a rate > 0 per simulated second").into());
+            }
+            let every = (1.0 / (a.rerun_rate * a.output_interval)).round().max(1.0) as usize;
+            let eq = sim.equilibrium();
+            let warn = 3.0 * sim.min_film_limit();
+            let name = format!("{kind:?}").to_lowercase();
+            let s = crate::rerun::Streamer::new(&target, &sim_bearing, [eq.x, eq.y], &[name.as_str()], every, warn)
+                .map_err(Failure::Io)?;
+            eprintln!("streaming to Rerun every {every} output row(s), clearance drawn x{}", s.magnification());
+            Some(s)
+        }
+        None => None,
+    };
+    #[cfg(feature = "rerun")]
+    log_state(&mut stream, &sim);
     let steps = (a.duration / a.output_interval).ceil() as usize;
     let progress = std::io::stderr().is_terminal();
     let wall = std::time::Instant::now();
@@ -205,10 +236,16 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
             break;
         }
         if let Err(e) = sim.step(dt) {
+            #[cfg(feature = "rerun")]
+            if let Some(s) = stream.as_ref() {
+                s.event(sim.state().time, "ERROR", &e.to_string());
+            }
             stopped = Some(e);
             break;
         }
         row(&sim, &mut *out).map_err(io)?;
+        #[cfg(feature = "rerun")]
+        log_state(&mut stream, &sim);
         if progress && k % (steps / 100).max(1) == 0 {
             let done = (k + 1) as f64 / steps as f64;
             let bar = (done * 40.0) as usize;
@@ -216,6 +253,10 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
         }
     }
     out.flush().map_err(io)?;
+    #[cfg(feature = "rerun")]
+    if let Some(s) = stream.as_ref() {
+        s.finish();
+    }
     if progress {
         eprintln!();
     }
@@ -230,6 +271,15 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
     match stopped {
         Some(e) => Err(sim_failure(e)),
         None => Ok(()),
+    }
+}
+
+/// Stream the current state to Rerun (pressure fields only when the streamer records them).
+#[cfg(feature = "rerun")]
+fn log_state(stream: &mut Option<crate::rerun::Streamer>, sim: &Simulation) {
+    if let Some(s) = stream.as_mut() {
+        let p = s.wants_pressures(0).then(|| sim.pressure_fields());
+        s.log(0, &sim.outputs(), p.as_deref());
     }
 }
 

@@ -316,6 +316,23 @@ impl BearingDynamics {
 }
 
 impl BearingDynamics {
+    /// Each pad's pressure field at the last evaluation (nonlinear model only).
+    pub fn pressure_fields(&self) -> Vec<(usize, usize, Vec<f64>)> {
+        match self {
+            BearingDynamics::Nonlinear { model, .. } => model
+                .films
+                .iter()
+                .map(|f| {
+                    let (rows, cols) = f.grid_shape();
+                    let mut v = Vec::new();
+                    f.pressure_field(&mut v);
+                    (rows, cols, v)
+                })
+                .collect(),
+            _ => Vec::new(),
+        }
+    }
+
     /// Each pad's radial film load at the last evaluation [N].
     pub fn radial_loads(&self) -> &[f64] {
         match self {

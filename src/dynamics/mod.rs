@@ -366,6 +366,12 @@ impl Simulation {
         self.bearing.force_jacobian(omega, &journal, y, &rates)
     }
 
+    /// Each pad's pressure field [Pa] at the last evaluation, `(rows θ, columns z, values)` (see
+    /// `PadFilm::pressure_field`); only the nonlinear model solves pressures (else empty).
+    pub fn pressure_fields(&self) -> Vec<(usize, usize, Vec<f64>)> {
+        self.bearing.pressure_fields()
+    }
+
     /// The film thickness below which a step stops [m].
     pub fn min_film_limit(&self) -> f64 {
         self.settings.min_film_fraction * self.clearance

@@ -81,8 +81,9 @@ fn err(e: impl std::fmt::Debug) -> String {
     format!("{e:?}")
 }
 
-/// Run the node until the duration is reached or a signal arrives.
-pub fn run(mut sim: Simulation, o: &Options) -> Result<Summary, String> {
+/// Run the node until the duration is reached or a signal arrives; `on_state` sees the simulation
+/// after every step (the CLI streams it to Rerun there).
+pub fn run(mut sim: Simulation, o: &Options, on_state: &mut dyn FnMut(&Simulation)) -> Result<Summary, String> {
     let shutdown = Arc::new(AtomicBool::new(false));
     {
         let s = shutdown.clone();
@@ -240,6 +241,7 @@ pub fn run(mut sim: Simulation, o: &Options) -> Result<Summary, String> {
                 stopped = Some(msg);
             }
         }
+        on_state(&sim);
         let out = sim.outputs();
         let stamp = Time::from_secs(epoch + out.time);
         let header = Header { stamp, frame_id: FRAME.into() };
