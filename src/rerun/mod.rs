@@ -270,8 +270,9 @@ impl Streamer {
             format!("bearing/{name}/journal"),
             &LineStrips2D::new([circle]).with_colors([color]).with_radii([0.1]).with_labels([name.as_str()]),
         );
+        let point = self.screen(centre.0, centre.1);
         let trail = &mut self.trails[run];
-        trail.push_back(self.screen(centre.0, centre.1));
+        trail.push_back(point);
         if trail.len() > TRAIL {
             trail.pop_front();
         }

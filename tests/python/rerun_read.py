@@ -26,7 +26,11 @@ rows = {}
 data = {}
 for c in chunks:
     path = str(c.entity_path)
-    rows[path] = rows.get(path, 0) + c.num_rows
+    # Rows on the simulated-time timeline (static rows, such as a series' style, have none).
+    if "sim_time" in c.timeline_names:
+        rows[path] = rows.get(path, 0) + c.num_rows
+    else:
+        rows.setdefault(path, 0)
     batch = c.to_record_batch()
     if "sim_time" in batch.schema.names:
         times = batch.column("sim_time").cast("int64").to_pylist()
@@ -67,7 +71,8 @@ for axis in ("x", "y"):
         ref = float(row[axis])
         err = abs(v * 1e-6 - ref)
         worst = max(worst, err)
-        if err > 2e-10 * abs(ref) + 1e-16:
+        # The CSV has 10 significant digits: half a unit of the last one.
+        if err > 5.0000001e-10 * abs(ref) + 1e-300:
             fail(f"journal {axis} at t = {t}: recording {v * 1e-6!r} m, CSV {ref!r} m")
 print(json.dumps({"entities": len(rows), "rows_per_series": expected, "pressure_rows": expected_pressure,
                   "events": rows.get("/events"), "largest_difference_m": worst}))
