@@ -47,7 +47,7 @@ fn streamer(
         other => other.clone(),
     };
     let warn = 3.0 * 0.02 * bearing.clearance;
-    Streamer::new(&t, bearing, [eq.x, eq.y], &["nonlinear", "kc", "synchronous"], 4, warn).map(Some)
+    Streamer::new(&t, bearing, [eq.x, eq.y], &["nonlinear", "kc", "synchronous"], 2, warn).map(Some)
 }
 
 #[cfg(feature = "rerun")]

@@ -229,7 +229,7 @@ impl Model {
             Field::RerunTarget => {
                 #[cfg(feature = "rerun")]
                 if !value.is_empty() {
-                    tiltpad::rerun::Target::parse(value).map_err(|e| e.to_string())?;
+                    tiltpad::rerun::Target::parse_named(name, value).map_err(|e| e.to_string())?;
                 }
                 self.rerun_target = value.to_string();
                 self.sim = None;
@@ -354,7 +354,8 @@ impl Model {
         if self.rerun_target.is_empty() {
             return Ok(());
         }
-        let target = tiltpad::rerun::Target::parse(&self.rerun_target).map_err(|e| e.to_string())?;
+        let target =
+            tiltpad::rerun::Target::parse_named("rerun_target", &self.rerun_target).map_err(|e| e.to_string())?;
         let sim = self.sim.as_ref().ok_or("no simulation")?;
         let mut cfg = self.config.clone();
         cfg.lubricant.viscosity = self.params.viscosity;

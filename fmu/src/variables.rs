@@ -307,6 +307,18 @@ pub fn table(setup: &Setup) -> Vec<Variable> {
         None,
         "The simulation stops (Discard, terminate) when the minimum film falls below this fraction of the pad clearance",
     );
+    if setup.rerun {
+        push(
+            "rerun_target",
+            RerunTarget,
+            Str,
+            p,
+            None,
+            None,
+            None,
+            "Stream the run to Rerun: empty = off; spawn, connect, connect=URL or save=FILE.rrd",
+        );
+    }
     push(
         "speed",
         Speed,

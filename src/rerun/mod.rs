@@ -7,7 +7,9 @@
 //!   to scale except that every clearance-sized length (film, journal displacement) is magnified
 //!   by [`Streamer::magnification`]; load direction (+x) down. `bearing/equilibrium`: the static
 //!   equilibrium point.
-//! - `timeseries/QUANTITY/RUN`: journal x, y [µm], speed [rpm], bearing force x, y [kN], every
+//! - `orbit/RUN/journal`, `orbit/RUN/disk` (Jeffcott rotor): the orbits about the static
+//!   equilibrium in µm, unmagnified.
+//! - `timeseries/QUANTITY/RUN`: journal x, y [µm], disk x [µm] (Jeffcott rotor), speed [rpm], bearing force x, y [kN], every
 //!   pad's tilt [mdeg] (`timeseries/tilt/RUN/pad_k`), minimum film [µm], maximum pressure [MPa].
 //! - `pressure/RUN/pad_k`: the pad's pressure field [MPa] as a tensor (θ × z), at a tenth of the
 //!   state rate (nonlinear model only: the linear models solve no pressures).
@@ -41,15 +43,20 @@ pub enum Target {
 }
 
 impl Target {
-    /// `spawn`, `connect`, `connect=URL` or `save=FILE.rrd`.
+    /// `spawn`, `connect`, `connect=URL` or `save=FILE.rrd` (errors name `--rerun`).
     pub fn parse(text: &str) -> Result<Target, InputError> {
+        Self::parse_named("--rerun", text)
+    }
+
+    /// As [`parse`](Self::parse), with errors naming `field`.
+    pub fn parse_named(field: &str, text: &str) -> Result<Target, InputError> {
         let allowed = "spawn, connect, connect=URL or save=FILE.rrd";
         match text.split_once('=') {
             None if text == "spawn" => Ok(Target::Spawn),
             None if text == "connect" => Ok(Target::Connect(None)),
             Some(("connect", url)) if !url.is_empty() => Ok(Target::Connect(Some(url.to_string()))),
             Some(("save", file)) if file.ends_with(".rrd") => Ok(Target::Save(PathBuf::from(file))),
-            _ => Err(InputError::new("--rerun", text, allowed)),
+            _ => Err(InputError::new(field, text, allowed)),
         }
     }
 }
@@ -67,6 +74,9 @@ pub struct Streamer {
     every: usize,
     counters: Vec<usize>,
     trails: Vec<VecDeque<[f32; 2]>>,
+    /// Orbits about the equilibrium [µm]: journal, and disk (Jeffcott rotor).
+    orbits: Vec<[VecDeque<[f32; 2]>; 2]>,
+    eq: [f64; 2],
     last_speed: Vec<f64>,
     warned: Vec<bool>,
     warn_film: f64,
@@ -104,6 +114,8 @@ impl Streamer {
             every: every.max(1),
             counters: vec![0; runs.len()],
             trails: vec![VecDeque::new(); runs.len()],
+            orbits: vec![[VecDeque::new(), VecDeque::new()]; runs.len()],
+            eq,
             last_speed: vec![f64::NAN; runs.len()],
             warned: vec![false; runs.len()],
             warn_film,
@@ -136,7 +148,7 @@ impl Streamer {
         for (k, run) in self.runs.iter().enumerate() {
             let c = COLORS[k % COLORS.len()];
             let color = Color::from_rgb(c[0], c[1], c[2]);
-            for q in ["journal_x", "journal_y", "speed", "force_x", "force_y", "min_film", "max_pressure"] {
+            for q in ["journal_x", "journal_y", "speed", "force_x", "force_y", "min_film", "max_pressure", "disk_x"] {
                 e(self.rec.log_static(
                     format!("timeseries/{q}/{run}"),
                     &SeriesLines::new().with_colors([color]).with_names([run.as_str()]),
@@ -158,6 +170,7 @@ impl Streamer {
         let bp = Blueprint::new(Horizontal::new([
             Vertical::new([
                 Spatial2DView::new(format!("bearing (clearance x{m}, load down)")).with_origin("bearing").into(),
+                Spatial2DView::new("orbits about the equilibrium [um], load down").with_origin("orbit").into(),
                 TextLogView::new("events").with_origin("events").into(),
             ])
             .into(),
@@ -170,6 +183,7 @@ impl Streamer {
                 series("min_film", "minimum film [um]"),
                 series("max_pressure", "maximum pressure [MPa]"),
                 series("speed", "speed [rpm]"),
+                series("disk_x", "disk x [um] (Jeffcott rotor)"),
             ])
             .into(),
             Tabs::new((1..=self.bearing.pads.len()).map(|p| {
@@ -279,6 +293,29 @@ impl Streamer {
         let points: Vec<[f32; 2]> = trail.iter().copied().collect();
         let _ = rec
             .log(format!("bearing/{name}/orbit"), &LineStrips2D::new([points]).with_colors([color]).with_radii([0.08]));
+        // Orbits about the equilibrium, in µm (the journal and, for a Jeffcott rotor, the disk).
+        let um = |p: [f64; 4]| self.screen((p[0] - self.eq[0]) * 1e3, (p[1] - self.eq[1]) * 1e3);
+        let mut parts = vec![("journal", um(o.journal))];
+        if let Some(d) = o.disk {
+            let _ = rec.log(format!("timeseries/disk_x/{name}"), &Scalars::single(d[0] * 1e6));
+            parts.push(("disk", um(d)));
+        }
+        for (i, (what, point)) in parts.into_iter().enumerate() {
+            let orbit = &mut self.orbits[run][i];
+            orbit.push_back(point);
+            if orbit.len() > TRAIL {
+                orbit.pop_front();
+            }
+            let points: Vec<[f32; 2]> = orbit.iter().copied().collect();
+            let width = if i == 0 { 0.02 } else { 0.05 };
+            let _ = self.rec.log(
+                format!("orbit/{name}/{what}"),
+                &LineStrips2D::new([points])
+                    .with_colors([color])
+                    .with_radii([width])
+                    .with_labels([format!("{name} {what}")]),
+            );
+        }
         if let Some(fields) = pressures
             && (n / self.every) % 10 == 0
         {
