@@ -9,13 +9,7 @@ mod common;
 use std::process::Command;
 
 fn python() -> String {
-    if let Ok(p) = std::env::var("TILTPAD_PYTHON") {
-        return p;
-    }
-    let script = format!("{}/tests/python/setup-venv.sh", env!("CARGO_MANIFEST_DIR"));
-    let out = Command::new("bash").arg(&script).output().expect("bash");
-    assert!(out.status.success(), "{script} failed:\n{}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap().trim().to_string()
+    common::python("TILTPAD_PYTHON", "requirements.txt", "venv")
 }
 
 #[test]

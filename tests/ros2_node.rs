@@ -14,14 +14,7 @@ use std::time::{Duration, Instant};
 use tiltpad::ros2::messages::*;
 
 fn python() -> String {
-    if let Ok(p) = std::env::var("TILTPAD_ROS2_PYTHON") {
-        return p;
-    }
-    let script = format!("{}/tests/python/setup-venv.sh", env!("CARGO_MANIFEST_DIR"));
-    let venv = std::env::var("HOME").map(|h| format!("{h}/.cache/tiltpad/venv-ros2")).unwrap();
-    let out = Command::new("bash").args([&script, "requirements-ros2.txt", &venv]).output().expect("bash");
-    assert!(out.status.success(), "{script} failed:\n{}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap().trim().to_string()
+    common::python("TILTPAD_ROS2_PYTHON", "requirements-ros2.txt", "venv-ros2")
 }
 
 /// A distinct domain per test (and per test run).

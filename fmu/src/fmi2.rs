@@ -9,7 +9,7 @@ use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use crate::instance::{
-    Fmi2Logger, FmuState, Instance, Logger, LoggerFn, Phase, Status, c_str, guarded, slice, slice_mut,
+    Fmi2Logger, Instance, Logger, LoggerFn, Phase, Status, c_str, guarded, slice, slice_mut, states,
 };
 use crate::variables::{Type, Version};
 
@@ -314,65 +314,25 @@ pub unsafe extern "C" fn fmi2SetString(c: Component, vr: *const Vr, n: usize, va
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) -> c_int {
-    guarded(c, "fmi2GetFMUstate", st(Status::Error), |inst| {
-        if state.is_null() {
-            return st(inst.error("fmi2GetFMUstate: FMUstate is NULL"));
-        }
-        match inst.get_state("fmi2GetFMUstate") {
-            Ok(s) => {
-                // SAFETY: state is writable; a non-null *state is a state we made (reused in place).
-                unsafe {
-                    if (*state).is_null() {
-                        *state = Box::into_raw(Box::new(s)) as *mut c_void;
-                    } else {
-                        *(*state as *mut FmuState) = s;
-                    }
-                }
-                st(Status::Ok)
-            }
-            Err(e) => st(e),
-        }
-    })
+    let f = "fmi2GetFMUstate";
+    guarded(c, f, st(Status::Error), |inst| st(unsafe { states::get(inst, f, state) }))
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> c_int {
-    guarded(c, "fmi2SetFMUstate", st(Status::Error), |inst| {
-        if state.is_null() {
-            return st(inst.error("fmi2SetFMUstate: FMUstate is NULL"));
-        }
-        // SAFETY: a state made by fmi2GetFMUstate / fmi2DeSerializeFMUstate.
-        let s = unsafe { &*(state as *const FmuState) };
-        st(inst.set_state("fmi2SetFMUstate", s))
-    })
+    let f = "fmi2SetFMUstate";
+    guarded(c, f, st(Status::Error), |inst| st(unsafe { states::set(inst, f, state) }))
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut *mut c_void) -> c_int {
-    guarded(c, "fmi2FreeFMUstate", st(Status::Error), |_inst| {
-        if !state.is_null() {
-            // SAFETY: *state is NULL or a state we made, freed once.
-            unsafe {
-                if !(*state).is_null() {
-                    drop(Box::from_raw(*state as *mut FmuState));
-                    *state = std::ptr::null_mut();
-                }
-            }
-        }
-        st(Status::Ok)
-    })
+    guarded(c, "fmi2FreeFMUstate", st(Status::Error), |_| st(unsafe { states::free(state) }))
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Component, state: *mut c_void, size: *mut usize) -> c_int {
-    guarded(c, "fmi2SerializedFMUstateSize", st(Status::Error), |inst| {
-        if state.is_null() || size.is_null() {
-            return st(inst.error("fmi2SerializedFMUstateSize: FMUstate or size is NULL"));
-        }
-        let s = unsafe { &*(state as *const FmuState) };
-        unsafe { *size = inst.serialize(s).len() };
-        st(Status::Ok)
-    })
+    let f = "fmi2SerializedFMUstateSize";
+    guarded(c, f, st(Status::Error), |inst| st(unsafe { states::size(inst, f, state, size) }))
 }
 
 #[unsafe(no_mangle)]
@@ -382,22 +342,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut c_char,
     size: usize,
 ) -> c_int {
-    guarded(c, "fmi2SerializeFMUstate", st(Status::Error), |inst| {
-        if state.is_null() {
-            return st(inst.error("fmi2SerializeFMUstate: FMUstate is NULL"));
-        }
-        let s = unsafe { &*(state as *const FmuState) };
-        let data = inst.serialize(s);
-        match unsafe { slice_mut(bytes as *mut u8, size) } {
-            Some(out) if out.len() >= data.len() => {
-                out[..data.len()].copy_from_slice(&data);
-                st(Status::Ok)
-            }
-            _ => {
-                st(inst.error(&format!("fmi2SerializeFMUstate: size {size} is below the {} bytes needed", data.len())))
-            }
-        }
-    })
+    let f = "fmi2SerializeFMUstate";
+    guarded(c, f, st(Status::Error), |inst| st(unsafe { states::serialize(inst, f, state, bytes as *mut u8, size) }))
 }
 
 #[unsafe(no_mangle)]
@@ -407,25 +353,9 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut *mut c_void,
 ) -> c_int {
-    guarded(c, "fmi2DeSerializeFMUstate", st(Status::Error), |inst| {
-        let Some(data) = (unsafe { slice(bytes as *const u8, size) }) else {
-            return st(inst.error("fmi2DeSerializeFMUstate: serializedState is NULL"));
-        };
-        if state.is_null() {
-            return st(inst.error("fmi2DeSerializeFMUstate: FMUstate is NULL"));
-        }
-        match inst.deserialize("fmi2DeSerializeFMUstate", data) {
-            Ok(s) => {
-                unsafe {
-                    if !(*state).is_null() {
-                        drop(Box::from_raw(*state as *mut FmuState));
-                    }
-                    *state = Box::into_raw(Box::new(s)) as *mut c_void;
-                }
-                st(Status::Ok)
-            }
-            Err(e) => st(e),
-        }
+    let f = "fmi2DeSerializeFMUstate";
+    guarded(c, f, st(Status::Error), |inst| {
+        st(unsafe { states::deserialize(inst, f, bytes as *const u8, size, state) })
     })
 }
 

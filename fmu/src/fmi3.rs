@@ -10,7 +10,7 @@ use std::ffi::{c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use crate::instance::{
-    Fmi3Logger, FmuState, Instance, Logger, LoggerFn, Phase, Status, c_str, guarded, slice, slice_mut,
+    Fmi3Logger, Instance, Logger, LoggerFn, Phase, Status, c_str, guarded, slice, slice_mut, states,
 };
 use crate::variables::{Causality, Type, Version, dependencies};
 
@@ -414,111 +414,48 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetFMUState(inst: Inst, state: *mut *mut c_void) -> c_int {
-    guarded(inst, "fmi3GetFMUState", st(Status::Error), |i| {
-        if state.is_null() {
-            return st(i.error("fmi3GetFMUState: FMUState is NULL"));
-        }
-        match i.get_state("fmi3GetFMUState") {
-            Ok(s) => {
-                // SAFETY: a non-null *state is a state we made; it is overwritten in place.
-                unsafe {
-                    if (*state).is_null() {
-                        *state = Box::into_raw(Box::new(s)) as *mut c_void;
-                    } else {
-                        *(*state as *mut FmuState) = s;
-                    }
-                }
-                st(Status::Ok)
-            }
-            Err(e) => st(e),
-        }
-    })
+pub unsafe extern "C" fn fmi3GetFMUState(inst_ptr: Inst, state: *mut *mut c_void) -> c_int {
+    let f = "fmi3GetFMUState";
+    guarded(inst_ptr, f, st(Status::Error), |inst| st(unsafe { states::get(inst, f, state) }))
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetFMUState(inst: Inst, state: *mut c_void) -> c_int {
-    guarded(inst, "fmi3SetFMUState", st(Status::Error), |i| {
-        if state.is_null() {
-            return st(i.error("fmi3SetFMUState: FMUState is NULL"));
-        }
-        let s = unsafe { &*(state as *const FmuState) };
-        st(i.set_state("fmi3SetFMUState", s))
-    })
+pub unsafe extern "C" fn fmi3SetFMUState(inst_ptr: Inst, state: *mut c_void) -> c_int {
+    let f = "fmi3SetFMUState";
+    guarded(inst_ptr, f, st(Status::Error), |inst| st(unsafe { states::set(inst, f, state) }))
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3FreeFMUState(inst: Inst, state: *mut *mut c_void) -> c_int {
-    guarded(inst, "fmi3FreeFMUState", st(Status::Error), |_| {
-        if !state.is_null() {
-            unsafe {
-                if !(*state).is_null() {
-                    drop(Box::from_raw(*state as *mut FmuState));
-                    *state = std::ptr::null_mut();
-                }
-            }
-        }
-        st(Status::Ok)
-    })
+pub unsafe extern "C" fn fmi3FreeFMUState(inst_ptr: Inst, state: *mut *mut c_void) -> c_int {
+    guarded(inst_ptr, "fmi3FreeFMUState", st(Status::Error), |_| st(unsafe { states::free(state) }))
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SerializedFMUStateSize(inst: Inst, state: *mut c_void, size: *mut usize) -> c_int {
-    guarded(inst, "fmi3SerializedFMUStateSize", st(Status::Error), |i| {
-        if state.is_null() || size.is_null() {
-            return st(i.error("fmi3SerializedFMUStateSize: FMUState or size is NULL"));
-        }
-        let s = unsafe { &*(state as *const FmuState) };
-        unsafe { *size = i.serialize(s).len() };
-        st(Status::Ok)
-    })
+pub unsafe extern "C" fn fmi3SerializedFMUStateSize(inst_ptr: Inst, state: *mut c_void, size: *mut usize) -> c_int {
+    let f = "fmi3SerializedFMUStateSize";
+    guarded(inst_ptr, f, st(Status::Error), |inst| st(unsafe { states::size(inst, f, state, size) }))
 }
 
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SerializeFMUState(inst: Inst, state: *mut c_void, bytes: *mut u8, size: usize) -> c_int {
-    guarded(inst, "fmi3SerializeFMUState", st(Status::Error), |i| {
-        if state.is_null() {
-            return st(i.error("fmi3SerializeFMUState: FMUState is NULL"));
-        }
-        let s = unsafe { &*(state as *const FmuState) };
-        let data = i.serialize(s);
-        match unsafe { slice_mut(bytes, size) } {
-            Some(out) if out.len() >= data.len() => {
-                out[..data.len()].copy_from_slice(&data);
-                st(Status::Ok)
-            }
-            _ => st(i.error(&format!("fmi3SerializeFMUState: size {size} is below the {} bytes needed", data.len()))),
-        }
-    })
+pub unsafe extern "C" fn fmi3SerializeFMUState(
+    inst_ptr: Inst,
+    state: *mut c_void,
+    bytes: *mut u8,
+    size: usize,
+) -> c_int {
+    let f = "fmi3SerializeFMUState";
+    guarded(inst_ptr, f, st(Status::Error), |inst| st(unsafe { states::serialize(inst, f, state, bytes, size) }))
 }
 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3DeserializeFMUState(
-    inst: Inst,
+    inst_ptr: Inst,
     bytes: *const u8,
     size: usize,
     state: *mut *mut c_void,
 ) -> c_int {
-    guarded(inst, "fmi3DeserializeFMUState", st(Status::Error), |i| {
-        let Some(data) = (unsafe { slice(bytes, size) }) else {
-            return st(i.error("fmi3DeserializeFMUState: serializedState is NULL"));
-        };
-        if state.is_null() {
-            return st(i.error("fmi3DeserializeFMUState: FMUState is NULL"));
-        }
-        match i.deserialize("fmi3DeserializeFMUState", data) {
-            Ok(s) => {
-                unsafe {
-                    if !(*state).is_null() {
-                        drop(Box::from_raw(*state as *mut FmuState));
-                    }
-                    *state = Box::into_raw(Box::new(s)) as *mut c_void;
-                }
-                st(Status::Ok)
-            }
-            Err(e) => st(e),
-        }
-    })
+    let f = "fmi3DeserializeFMUState";
+    guarded(inst_ptr, f, st(Status::Error), |inst| st(unsafe { states::deserialize(inst, f, bytes, size, state) }))
 }
 
 #[unsafe(no_mangle)]

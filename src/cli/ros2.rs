@@ -64,11 +64,7 @@ pub fn run_node(a: &Args) -> Result<(), Failure> {
     };
     let (cfg, bearing, rotor, load) = setup(&a.rotor)?;
     let rpm = file_speed(&cfg, a.speed_rpm)?;
-    let kind = match a.model {
-        ModelChoice::Nonlinear => ModelKind::Nonlinear,
-        ModelChoice::Kc => ModelKind::Kc,
-        ModelChoice::Synchronous => ModelKind::Synchronous,
-    };
+    let kind = ModelKind::from(a.model);
     let name = bearing.name.clone();
     #[cfg(feature = "rerun")]
     let rerun_bearing = bearing.clone();

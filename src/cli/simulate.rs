@@ -28,6 +28,16 @@ pub enum ModelChoice {
     Synchronous,
 }
 
+impl From<ModelChoice> for ModelKind {
+    fn from(m: ModelChoice) -> Self {
+        match m {
+            ModelChoice::Nonlinear => ModelKind::Nonlinear,
+            ModelChoice::Kc => ModelKind::Kc,
+            ModelChoice::Synchronous => ModelKind::Synchronous,
+        }
+    }
+}
+
 /// Rotor and operating point shared by `simulate` and `modes`.
 #[derive(clap::Args, Debug)]
 pub struct RotorArgs {
@@ -159,11 +169,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
         None => SpeedProfile::constant_rpm(file_speed(&cfg, a.speed_rpm)?)?,
     };
     let harmonics = a.force.iter().map(|f| HarmonicForce::parse(f)).collect::<Result<Vec<_>, _>>()?;
-    let kind = match a.model {
-        ModelChoice::Nonlinear => ModelKind::Nonlinear,
-        ModelChoice::Kc => ModelKind::Kc,
-        ModelChoice::Synchronous => ModelKind::Synchronous,
-    };
+    let kind = ModelKind::from(a.model);
     let n_pads = bearing.pads.len();
     #[cfg(feature = "rerun")]
     let sim_bearing = bearing.clone();

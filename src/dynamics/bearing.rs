@@ -127,6 +127,11 @@ pub(crate) enum BearingDynamics {
     },
 }
 
+/// The film state of a pad: journal kinematics and the pad's DOF values (δ, δ̇, ξ, ξ̇).
+fn film_state(j: &Journal, v: &[f64; 4]) -> FilmState {
+    FilmState { x: j.x, y: j.y, vx: j.vx, vy: j.vy, tilt: v[0], tilt_rate: v[1], pivot: v[2], pivot_rate: v[3] }
+}
+
 /// Values of one pad's DOFs: (δ, δ̇, ξ, ξ̇).
 fn pad_values(s: &PadSlots, y: &[f64], r: &PadRates) -> [f64; 4] {
     let g = |o: Option<usize>, fallback: f64| o.map_or(fallback, |i| y[i]);
@@ -193,16 +198,7 @@ impl BearingDynamics {
                     let mut iterations = 0;
                     loop {
                         let v = pad_values(s, y, &rate);
-                        let st = FilmState {
-                            x: j.x,
-                            y: j.y,
-                            vx: j.vx,
-                            vy: j.vy,
-                            tilt: v[0],
-                            tilt_rate: v[1],
-                            pivot: v[2],
-                            pivot_rate: v[3],
-                        };
+                        let st = film_state(j, &v);
                         loads = film.solve(&st, omega)?;
                         if !(massless_tilt || massless_pivot) {
                             break;
@@ -363,17 +359,7 @@ impl BearingDynamics {
             BearingDynamics::Nonlinear { model, slots, .. } => {
                 for (k, film) in model.films.iter_mut().enumerate() {
                     let v = pad_values(&slots[k], y, &rates[k]);
-                    let st = FilmState {
-                        x: j.x,
-                        y: j.y,
-                        vx: j.vx,
-                        vy: j.vy,
-                        tilt: v[0],
-                        tilt_rate: v[1],
-                        pivot: v[2],
-                        pivot_rate: v[3],
-                    };
-                    if film.solve(&st, omega)?.loaded {
+                    if film.solve(&film_state(j, &v), omega)?.loaded {
                         add(&film.coefficients(), &slots[k]);
                     }
                 }

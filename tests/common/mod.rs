@@ -89,3 +89,16 @@ pub fn vr_of(model_description: &str, name: &str) -> u32 {
         &model_description[model_description.find(&key).unwrap_or_else(|| panic!("no variable {name}")) + key.len()..];
     s[..s.find('"').unwrap()].parse().unwrap()
 }
+
+/// The Python of a test host's virtual environment: `$ENV_VAR`, or the one
+/// `tests/python/setup-venv.sh REQUIREMENTS VENV` makes (idempotent; `.ci/run` makes it first).
+pub fn python(env_var: &str, requirements: &str, venv: &str) -> String {
+    if let Ok(p) = std::env::var(env_var) {
+        return p;
+    }
+    let script = format!("{}/tests/python/setup-venv.sh", env!("CARGO_MANIFEST_DIR"));
+    let venv = format!("{}/.cache/tiltpad/{venv}", std::env::var("HOME").unwrap_or_else(|_| "/tmp".into()));
+    let out = std::process::Command::new("bash").args([&script, requirements, &venv]).output().expect("bash");
+    assert!(out.status.success(), "{script} failed:\n{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap().trim().to_string()
+}
