@@ -71,14 +71,13 @@ fn causality(c: Causality) -> &'static str {
 }
 
 /// causality, variability and initial attributes.
-fn kind_attributes(v: &Variable, version: Version) -> String {
+fn kind_attributes(v: &Variable) -> String {
     let (var, init) = match v.causality {
         Causality::Independent => ("continuous", None),
         Causality::Parameter => ("fixed", Some("exact")),
         Causality::Input => (if v.ty == Type::Float { "continuous" } else { "discrete" }, None),
         Causality::Output => ("continuous", Some("calculated")),
     };
-    let _ = version;
     let mut s = format!("causality=\"{}\" variability=\"{var}\"", causality(v.causality));
     if let Some(i) = init {
         let _ = write!(s, " initial=\"{i}\"");
@@ -152,7 +151,7 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
     );
     out.push_str("  <ModelVariables>\n");
     for v in &vars {
-        let kind = kind_attributes(v, setup.version);
+        let kind = kind_attributes(v);
         let d = escape(&v.description);
         let t = type_attributes(v);
         match setup.version {

@@ -82,6 +82,13 @@ pub enum Field {
     MaxPressure,
 }
 
+impl Field {
+    /// A value per pad (an array in FMI 3).
+    pub fn per_pad(self) -> bool {
+        matches!(self, Field::PadTilt | Field::PadPivot)
+    }
+}
+
 /// One model variable: a scalar, or (FMI 3) an array over the pads.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variable {
@@ -103,7 +110,7 @@ pub struct Variable {
 impl Variable {
     /// Per-pad field (an array in FMI 3).
     pub fn per_pad(&self) -> bool {
-        matches!(self.field, Field::PadTilt | Field::PadPivot)
+        self.field.per_pad()
     }
 }
 
@@ -180,7 +187,7 @@ pub fn table(setup: &Setup) -> Vec<Variable> {
                 description,
             });
         };
-        if matches!(field, Field::PadTilt | Field::PadPivot) {
+        if field.per_pad() {
             if fmi3 {
                 scalar(format!("pad_{name}"), None, setup.pads, format!("{description}, per pad"), &mut out);
             } else {

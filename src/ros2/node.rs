@@ -173,7 +173,7 @@ pub fn run(mut sim: Simulation, o: &Options, on_state: &mut dyn FnMut(&Simulatio
         }
         Pace::AsFastAsPossible => 0.0,
     };
-    let stop_limit = 3.0 * sim_min_film_limit(&sim);
+    let stop_limit = 3.0 * sim.min_film_limit();
     let wall0 = Instant::now();
     // Pacing restarts whenever the real-time factor changes.
     let (mut pace_wall, mut pace_sim) = (wall0, 0.0);
@@ -317,9 +317,4 @@ pub fn run(mut sim: Simulation, o: &Options, on_state: &mut dyn FnMut(&Simulatio
     }
     rosout!(node, LogLevel::Info, "tiltpad bearing node shutting down at t = {:.4} s", sim.state().time);
     Ok(Summary { sim_time: sim.state().time, wall_time: wall0.elapsed().as_secs_f64(), published, stopped })
-}
-
-/// The film thickness below which the simulation stops [m].
-fn sim_min_film_limit(sim: &Simulation) -> f64 {
-    sim.min_film_limit()
 }
