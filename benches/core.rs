@@ -58,6 +58,15 @@ fn benches(c: &mut Criterion) {
             black_box(e.coefficients(&model, &ratios))
         })
     });
+    // The same with the adiabatic THD field converged at equilibrium (ISO VG 32 at 45 °C, λ 0.8):
+    // the bound is 5 × the isothermal case above.
+    let mut thd = BearingModel::new(example("five-pad-lbp-thd.json"));
+    c.bench_function("THD equilibrium + 30-frequency sweep, 5-pad LBP 7000 rpm, 40x20", |b| {
+        b.iter(|| {
+            let e = equilibrium(&mut thd, black_box(&op)).unwrap();
+            black_box(e.coefficients(&thd, &ratios))
+        })
+    });
 }
 
 criterion_group! {

@@ -38,6 +38,9 @@ pub struct BearingConfig {
     /// N/m per pad; null = rigid pivot
     #[serde(default)]
     pub pivot_stiffness: Option<f64>,
+    /// A Hertz contact pivot for every pad (instead of `pivot_stiffness`)
+    #[serde(default)]
+    pub pivot: Option<PivotConfig>,
     pub lubricant: LubricantConfig,
     #[serde(default)]
     pub turbulence: TurbulenceConfig,
@@ -116,6 +119,109 @@ pub struct PadConfig {
     pub preload: f64,
     #[serde(default)]
     pub fixed: bool,
+    /// This pad's pivot stiffness [N/m] (overrides the bearing's)
+    #[serde(default)]
+    pub pivot_stiffness: Option<f64>,
+    /// This pad's Hertz contact pivot (overrides the bearing's)
+    #[serde(default)]
+    pub pivot: Option<PivotConfig>,
+}
+
+/// A Hertz contact pivot (see [`crate::pivot`]); lengths in m, moduli in Pa.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PivotConfig {
+    /// `ball_in_socket`, `sphere_in_cylinder` or `rocker_back`
+    #[serde(rename = "type")]
+    pub kind: PivotKind,
+    /// Ball or rocker radius
+    pub radius: f64,
+    /// Socket, cylinder or rocker seat radius (concave); absent: a flat seat (not for a cylinder)
+    #[serde(default)]
+    pub seat_radius: Option<f64>,
+    /// Rocker contact length (rocker_back)
+    #[serde(default)]
+    pub length: Option<f64>,
+    /// Young's modulus and Poisson's ratio of both bodies (default steel: 206 GPa, 0.3)
+    #[serde(default)]
+    pub modulus: Option<f64>,
+    #[serde(default)]
+    pub poisson: Option<f64>,
+    /// Depths below the contact to which the pad and the seat are compressed (rocker_back)
+    #[serde(default)]
+    pub pad_depth: Option<f64>,
+    #[serde(default)]
+    pub seat_depth: Option<f64>,
+    /// Stiffness of the pad body and housing in series with the contact [N/m]
+    #[serde(default)]
+    pub structural_stiffness: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PivotKind {
+    BallInSocket,
+    SphereInCylinder,
+    RockerBack,
+}
+
+impl PivotConfig {
+    fn validate(&self, field: &str) -> Result<crate::pivot::Pivot, InputError> {
+        use crate::pivot::{Contact, Pivot};
+        let r = positive(&format!("{field}.radius"), self.radius)?;
+        let seat = match self.seat_radius {
+            Some(s) => {
+                let s = positive(&format!("{field}.seat_radius"), s)?;
+                if !(s > r) {
+                    return Err(InputError::new(
+                        format!("{field}.seat_radius"),
+                        s,
+                        format!("a concave seat larger than the radius {r} m"),
+                    ));
+                }
+                s
+            }
+            None if self.kind == PivotKind::SphereInCylinder => {
+                return Err(InputError::new(
+                    format!("{field}.seat_radius"),
+                    "missing",
+                    "the cylinder's radius, > radius",
+                ));
+            }
+            None => f64::INFINITY,
+        };
+        let e = positive(&format!("{field}.modulus"), self.modulus.unwrap_or(206e9))?;
+        let nu = self.poisson.unwrap_or(0.3);
+        if !(nu.is_finite() && (0.0..0.5).contains(&nu)) {
+            return Err(InputError::new(format!("{field}.poisson"), nu, "[0, 0.5)"));
+        }
+        let e_star = e / (2.0 * (1.0 - nu * nu));
+        let contact = match self.kind {
+            PivotKind::BallInSocket => Contact::ball_in_socket(r, seat, e_star),
+            PivotKind::SphereInCylinder => Contact::sphere_in_cylinder(r, seat, e_star),
+            PivotKind::RockerBack => {
+                let need = |name: &str, v: Option<f64>| match v {
+                    Some(v) => positive(&format!("{field}.{name}"), v),
+                    None => Err(InputError::new(
+                        format!("{field}.{name}"),
+                        "missing",
+                        "a length > 0 m for a rocker_back pivot",
+                    )),
+                };
+                let length = need("length", self.length)?;
+                let (dp, ds) = (need("pad_depth", self.pad_depth)?, need("seat_depth", self.seat_depth)?);
+                Contact::rocker_back(r, seat, length, [(e, nu, dp), (e, nu, ds)])
+            }
+        };
+        for (name, v) in [("length", self.length), ("pad_depth", self.pad_depth), ("seat_depth", self.seat_depth)] {
+            if v.is_some() && self.kind != PivotKind::RockerBack {
+                return Err(InputError::new(format!("{field}.{name}"), "given", "only for a rocker_back pivot"));
+            }
+        }
+        let structural =
+            self.structural_stiffness.map(|k| positive(&format!("{field}.structural_stiffness"), k)).transpose()?;
+        Ok(Pivot::Hertz { contact, structural })
+    }
 }
 
 fn half() -> f64 {
@@ -181,7 +287,13 @@ impl ThermalConfig {
                 let upper = name.to_uppercase().replace(' ', "");
                 match (upper.starts_with("ISOVG"), digits.parse::<u32>()) {
                     (true, Ok(g)) => Walther::iso_vg("thermal.lubricant", g)?,
-                    _ => return Err(InputError::new("thermal.lubricant", name, "\"ISO VG 32\", \"ISO VG 46\" or \"ISO VG 68\"")),
+                    _ => {
+                        return Err(InputError::new(
+                            "thermal.lubricant",
+                            name,
+                            "\"ISO VG 32\", \"ISO VG 46\" or \"ISO VG 68\"",
+                        ));
+                    }
                 }
             }
             (None, Some([p1, p2])) => Walther::through("thermal.kinematic_viscosity", (p1[0], p1[1]), (p2[0], p2[1]))?,
@@ -323,7 +435,8 @@ impl BearingConfig {
             Some(m) => non_negative("pad_mass", m)?,
             None => derived_mass,
         };
-        let pivot_stiffness = self.pivot_stiffness.map(|k| positive("pivot_stiffness", k)).transpose()?;
+        let mut pads = pads;
+        self.assign_pivots(&mut pads)?;
 
         let density = positive("lubricant.density", self.lubricant.density)?;
         let thermal = self.thermal.as_ref().map(|t| t.validate(density)).transpose()?;
@@ -347,7 +460,9 @@ impl BearingConfig {
         };
         let transition_reynolds = match self.turbulence {
             TurbulenceConfig::Laminar => {
-                for (name, v) in [("transition_reynolds", self.transition_reynolds), ("turbulent_reynolds", self.turbulent_reynolds)] {
+                for (name, v) in
+                    [("transition_reynolds", self.transition_reynolds), ("turbulent_reynolds", self.turbulent_reynolds)]
+                {
                     if v.is_some() {
                         return Err(InputError::new(name, "given", "only with \"turbulence\": \"auto\""));
                     }
@@ -400,7 +515,6 @@ impl BearingConfig {
             pad_thickness: thickness,
             pad_inertia,
             pad_mass,
-            pivot_stiffness,
             viscosity,
             density,
             transition_reynolds,
@@ -429,6 +543,59 @@ impl BearingConfig {
                 finite("operating.load[0]", w[0])?;
                 finite("operating.load[1]", w[1])?;
             }
+        }
+        Ok(())
+    }
+
+    /// Every tilting pad has the bearing's linear `pivot_stiffness` (or none): no Hertz contact
+    /// and no per-pad pivot. Only then can one number (the FMU's `pivot_stiffness`) stand for the
+    /// bearing's pivots.
+    pub fn has_uniform_linear_pivots(&self) -> bool {
+        let per_pad = match &self.pads {
+            PadsConfig::Uniform(_) => false,
+            PadsConfig::List(list) => list.iter().any(|p| p.pivot_stiffness.is_some() || p.pivot.is_some()),
+        };
+        self.pivot.is_none() && !per_pad
+    }
+
+    /// Each tilting pad's pivot: its own (`pads[k].pivot_stiffness` or `.pivot`), else the
+    /// bearing's (`pivot_stiffness` or `pivot`), else rigid.
+    fn assign_pivots(&self, pads: &mut [PadGeometry]) -> Result<(), InputError> {
+        use crate::pivot::Pivot;
+        let either = |field: &str, k: Option<f64>, h: &Option<PivotConfig>| -> Result<Option<Pivot>, InputError> {
+            let dot = if field.is_empty() { String::new() } else { format!("{field}.") };
+            match (k, h) {
+                (Some(_), Some(_)) => Err(InputError::new(
+                    format!("{dot}pivot"),
+                    "given with pivot_stiffness",
+                    "one of the two: a linear stiffness or a Hertz contact",
+                )),
+                (Some(k), None) => Ok(Some(Pivot::Linear(positive(&format!("{dot}pivot_stiffness"), k)?))),
+                (None, Some(h)) => Ok(Some(h.validate(&format!("{dot}pivot"))?)),
+                (None, None) => Ok(None),
+            }
+        };
+        let bearing = either("", self.pivot_stiffness, &self.pivot)?;
+        let own: Vec<Option<Pivot>> = match &self.pads {
+            PadsConfig::Uniform(_) => vec![None; pads.len()],
+            PadsConfig::List(list) => list
+                .iter()
+                .enumerate()
+                .map(|(i, p)| either(&format!("pads[{i}]"), p.pivot_stiffness, &p.pivot))
+                .collect::<Result<_, _>>()?,
+        };
+        for (k, (pad, own)) in pads.iter_mut().zip(own).enumerate() {
+            if pad.fixed {
+                if own.is_some() {
+                    return Err(InputError::new(
+                        format!("pads[{k}].pivot"),
+                        "given",
+                        "a tilting pad (a fixed pad has no pivot)",
+                    ));
+                }
+                continue;
+            }
+            pad.pivot = own.or(bearing);
         }
         Ok(())
     }
@@ -498,7 +665,14 @@ fn pad_geometry(
     if !(preload.is_finite() && (0.0..1.0).contains(&preload)) {
         return Err(InputError::new(format!("{field}.preload"), preload, "[0, 1)"));
     }
-    Ok(PadGeometry { pivot_angle: pivot_deg.to_radians(), arc: arc_deg.to_radians(), offset, preload, fixed })
+    Ok(PadGeometry {
+        pivot_angle: pivot_deg.to_radians(),
+        arc: arc_deg.to_radians(),
+        offset,
+        preload,
+        fixed,
+        pivot: None,
+    })
 }
 
 fn check_overlap(pads: &[PadGeometry]) -> Result<(), InputError> {

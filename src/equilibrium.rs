@@ -1,7 +1,7 @@
 //! Static equilibrium of the journal, every pad tilt and every pivot deflection.
 //!
 //! Unknowns x, y, δᵢ (and ξᵢ for flexible pivots); equations ΣF + W = 0, Mᵢ = 0,
-//! Frᵢ = kpiv ξᵢ. Pads are independent of each other for a given journal position, so the
+//! Frᵢ = Fpivot,ᵢ(ξᵢ) (a linear spring or a Hertz contact, [`crate::pivot`]). Pads are independent of each other for a given journal position, so the
 //! solver is nested: for each trial journal position every pad's own equations are solved
 //! exactly (bracketed Newton on the tilt, and on the pivot deflection around it), and an outer
 //! Newton iteration moves the journal with the ω → 0 KC-reduced stiffness as its Jacobian
@@ -34,8 +34,13 @@
 //! tiltpad's documented choice for an unloaded pad: it sits at d = d*, the boundary of the
 //! zero-load set, where its film is parallel to the journal at one edge — the limit of the loaded
 //! solution as the pad's load goes to zero and the position from which it picks up load first.
-//! Such a pad has zero film coefficients and is left out of the condensation
-//! ([`crate::reduction`]); it is reported with `unloaded: true`.
+//! Such a pad carries nothing and is reported with `unloaded: true`. Its film coefficients are
+//! zero and it is left out of the condensation ([`crate::reduction`]) — unless its film is
+//! uniform (e′ = 0, d = d* = 0: a zero-preload pad beside the load, as in a load-on-pad bearing):
+//! then it is flooded and perturbed as a full film ([`PadFilm::solve`]), and takes part in the
+//! dynamics with those matrices (`PadEquilibrium::dynamic`). This keeps the coefficients
+//! continuous as the preload goes to zero: a pad of tiny preload has a whole film of tiny
+//! pressure, and its perturbations are a full film's.
 
 use nalgebra::{Matrix2, Vector4};
 
@@ -43,6 +48,7 @@ use crate::error::{InputError, SolveError, finite, positive};
 use crate::film::{FilmState, PadCoefficients, PadFilm, PadFlow, PadLoads};
 use crate::geometry::rpm_to_rad_s;
 use crate::model::{BearingModel, Journal, PadMotion};
+use crate::pivot::Pivot;
 use crate::reduction::{BearingCoefficients, PadDynamics, reduce_at};
 
 /// A validated operating point.
@@ -85,6 +91,12 @@ pub struct PadEquilibrium {
 }
 
 impl PadEquilibrium {
+    /// Takes part in the dynamics: it carries load, or its film is a flooded uniform one whose
+    /// perturbations are those of a full film (it carries nothing, but damps and stiffens).
+    pub fn dynamic(&self) -> bool {
+        !self.unloaded || self.loads.flooded
+    }
+
     /// Magnitude of the load this pad carries [N].
     pub fn load(&self) -> f64 {
         self.loads.fx.hypot(self.loads.fy)
@@ -100,6 +112,17 @@ pub struct BearingFlow {
     pub side: f64,
     /// Leaving the pads at their trailing edges.
     pub outlet: f64,
+}
+
+impl BearingFlow {
+    /// The sums of the pads' flows.
+    pub fn of(pads: &[crate::film::PadFlow]) -> Self {
+        pads.iter().fold(BearingFlow::default(), |a, p| BearingFlow {
+            inlet: a.inlet + p.inlet,
+            side: a.side + p.side,
+            outlet: a.outlet + p.outlet,
+        })
+    }
 }
 
 /// The bearing at static equilibrium.
@@ -127,11 +150,7 @@ impl Equilibrium {
 
     /// Inlet, side and outlet flow of all pads.
     pub fn flow(&self) -> BearingFlow {
-        self.pads.iter().fold(BearingFlow::default(), |a, p| BearingFlow {
-            inlet: a.inlet + p.flow.inlet,
-            side: a.side + p.flow.side,
-            outlet: a.outlet + p.flow.outlet,
-        })
+        BearingFlow::of(&self.pads.iter().map(|p| p.flow).collect::<Vec<_>>())
     }
 
     /// e / Cp.
@@ -165,10 +184,11 @@ impl Equilibrium {
             .map(|(p, g)| PadDynamics {
                 coefficients: p.coefficients,
                 tilting: !g.fixed,
-                pivot_stiffness: if g.fixed { None } else { b.pivot_stiffness },
+                // A nonlinear pivot acts with its tangent stiffness at the equilibrium deflection.
+                pivot_stiffness: g.pivot.map(|law| law.stiffness(p.pivot)),
                 inertia: b.pad_inertia,
                 mass: b.pad_mass,
-                loaded: !p.unloaded,
+                loaded: p.dynamic(),
             })
             .collect()
     }
@@ -221,11 +241,11 @@ pub fn mechanical_equilibrium(model: &mut BearingModel, op: &OperatingPoint) -> 
     // Flexible pivots: the rigid-pivot equilibrium, with every pivot deflected by its pad's load,
     // is a start from which the joint tilt–deflection Newton of each pad converges at once (a
     // cold start needs the slow bracketed search for most pads and outer iterations).
-    if let Some(kp) = model.bearing.pivot_stiffness
-        && let Ok(mut start) = solve_equilibrium(model, op, None, Settings::default(), None)
+    if model.bearing.has_flexible_pivots()
+        && let Ok(mut start) = solve_equilibrium(model, op, None, Settings::default(), true)
     {
-        for p in &mut start.pads {
-            p.pivot = (p.loads.radial / kp).max(0.0);
+        for (p, g) in start.pads.iter_mut().zip(&model.bearing.pads) {
+            p.pivot = g.pivot.map_or(0.0, |law| law.deflection(p.loads.radial));
         }
         if let Ok(eq) = equilibrium_from(model, op, Some(&start), Settings::default()) {
             return Ok(eq);
@@ -260,17 +280,16 @@ pub fn equilibrium_from(
     start: Option<&Equilibrium>,
     settings: Settings,
 ) -> Result<Equilibrium, SolveError> {
-    let kpiv = model.bearing.pivot_stiffness;
-    solve_equilibrium(model, op, start, settings, kpiv)
+    solve_equilibrium(model, op, start, settings, false)
 }
 
-/// [`equilibrium_from`] with the pivot stiffness `kpiv` given (`None`: rigid pivots).
+/// [`equilibrium_from`], with every pivot taken rigid when `rigid`.
 fn solve_equilibrium(
     model: &mut BearingModel,
     op: &OperatingPoint,
     start: Option<&Equilibrium>,
     settings: Settings,
-    kpiv: Option<f64>,
+    rigid: bool,
 ) -> Result<Equilibrium, SolveError> {
     let omega = op.omega;
     let b = &model.bearing;
@@ -286,7 +305,7 @@ fn solve_equilibrium(
     let mut unloaded = vec![false; pads.len()];
     let branch = settings.bistable;
     let (mut fx, mut fy) =
-        solve_pads(&mut model.films, x, y, omega, kpiv, branch, &mut pads, &mut loads, &mut unloaded)?;
+        solve_pads(&mut model.films, x, y, omega, rigid, branch, &mut pads, &mut loads, &mut unloaded)?;
     let mut iterations = 0;
     loop {
         let (rx, ry) = (fx + op.load[0], fy + op.load[1]);
@@ -298,7 +317,7 @@ fn solve_equilibrium(
             return Err(SolveError::NoConvergence { what: "static equilibrium".into(), iterations, residual: rnorm });
         }
         iterations += 1;
-        let ks = static_stiffness(model, &unloaded, kpiv);
+        let ks = static_stiffness(model, &unloaded, &pads, rigid);
         let (dx, dy) = newton_step(&ks, rx, ry, cp);
         // Backtrack until the trial is feasible and the residual falls.
         let mut t = 1.0;
@@ -307,7 +326,7 @@ fn solve_equilibrium(
             let mut trial = pads.clone();
             let mut tl = loads.clone();
             let mut tu = unloaded.clone();
-            match solve_pads(&mut model.films, tx, ty, omega, kpiv, branch, &mut trial, &mut tl, &mut tu) {
+            match solve_pads(&mut model.films, tx, ty, omega, rigid, branch, &mut trial, &mut tl, &mut tu) {
                 Ok((nfx, nfy)) => {
                     let r_new = (nfx + op.load[0]).hypot(nfy + op.load[1]);
                     if r_new < (1.0 - 1e-4 * t) * rnorm || r_new <= tol {
@@ -363,8 +382,7 @@ pub fn force_with_pads_in_equilibrium(
 ) -> Result<(f64, f64), SolveError> {
     let n = pads.len();
     let (mut l, mut u) = (vec![PadLoads::default(); n], vec![false; n]);
-    let kpiv = model.bearing.pivot_stiffness;
-    solve_pads(&mut model.films, x, y, omega, kpiv, Bistable::Loaded, pads, &mut l, &mut u)
+    solve_pads(&mut model.films, x, y, omega, false, Bistable::Loaded, pads, &mut l, &mut u)
 }
 
 /// Newton step Δ = Ks⁻¹ R, pseudo-inverse where Ks is singular, a small step along the residual
@@ -381,7 +399,7 @@ fn newton_step(ks: &Matrix2<f64>, rx: f64, ry: f64, cp: f64) -> (f64, f64) {
 }
 
 /// The ω → 0 KC-reduced stiffness at the films' last solved states.
-fn static_stiffness(model: &mut BearingModel, unloaded: &[bool], kpiv: Option<f64>) -> Matrix2<f64> {
+fn static_stiffness(model: &mut BearingModel, unloaded: &[bool], pads: &[PadMotion], rigid: bool) -> Matrix2<f64> {
     let b = &model.bearing;
     let mut dynamics = Vec::with_capacity(model.films.len());
     let mut cols = [Vector4::zeros(); 4];
@@ -395,7 +413,7 @@ fn static_stiffness(model: &mut BearingModel, unloaded: &[bool], kpiv: Option<f6
         dynamics.push(PadDynamics {
             coefficients: PadCoefficients { stiffness, damping: nalgebra::Matrix4::zeros() },
             tilting: !g.fixed,
-            pivot_stiffness: if g.fixed { None } else { kpiv },
+            pivot_stiffness: if rigid { None } else { g.pivot.map(|law| law.stiffness(pads[k].pivot)) },
             inertia: 0.0,
             mass: 0.0,
             loaded: true,
@@ -411,7 +429,7 @@ fn solve_pads(
     x: f64,
     y: f64,
     omega: f64,
-    kpiv: Option<f64>,
+    rigid: bool,
     branch: Bistable,
     pads: &mut [PadMotion],
     loads: &mut [PadLoads],
@@ -419,7 +437,8 @@ fn solve_pads(
 ) -> Result<(f64, f64), SolveError> {
     let (mut fx, mut fy) = (0.0, 0.0);
     for (k, film) in films.iter_mut().enumerate() {
-        let (motion, l, u) = solve_pad(film, x, y, omega, kpiv, branch, pads[k])?;
+        let pivot = if rigid { None } else { film.pad().pivot };
+        let (motion, l, u) = solve_pad(film, x, y, omega, pivot, branch, pads[k])?;
         pads[k] = motion;
         loads[k] = l;
         unloaded[k] = u;
@@ -437,7 +456,7 @@ pub fn solve_pad(
     x: f64,
     y: f64,
     omega: f64,
-    kpiv: Option<f64>,
+    pivot: Option<Pivot>,
     branch: Bistable,
     guess: PadMotion,
 ) -> Result<(PadMotion, PadLoads, bool), SolveError> {
@@ -446,14 +465,14 @@ pub fn solve_pad(
         let l = film.solve(&FilmState { x, y, ..Default::default() }, omega)?;
         (PadMotion::default(), l, !l.loaded)
     } else {
-        match kpiv {
+        match pivot {
             None => {
                 let (tilt, l, u) = solve_tilt(film, x, y, 0.0, omega, branch, guess.tilt)?;
                 (PadMotion { tilt, ..Default::default() }, l, u)
             }
-            Some(kp) => match flexible_newton(film, x, y, omega, kp, guess) {
+            Some(law) => match flexible_newton(film, x, y, omega, &law, guess) {
                 Some(done) => done,
-                None => solve_flexible(film, x, y, omega, kp, branch, guess)?,
+                None => solve_flexible(film, x, y, omega, &law, branch, guess)?,
             },
         }
     };
@@ -598,7 +617,7 @@ fn flexible_newton(
     x: f64,
     y: f64,
     omega: f64,
-    kp: f64,
+    law: &Pivot,
     guess: PadMotion,
 ) -> Option<(PadMotion, PadLoads, bool)> {
     let cp = film.clearance();
@@ -614,8 +633,9 @@ fn flexible_newton(
             return None;
         }
         film.stiffness_columns(&[2, 3], &mut cols);
-        // Residual (M, Fr − kpiv ξ); Jacobian from K = −∂F/∂q.
-        let (r1, r2) = (l.moment, l.radial - kp * xi);
+        // Residual (M, Fr − F_pivot(ξ)); Jacobian from K = −∂F/∂q and the pivot's tangent.
+        let (fp, kp) = law.force(xi);
+        let (r1, r2) = (l.moment, l.radial - fp);
         let (j11, j12, j21, j22) = (-cols[0][2], -cols[1][2], -cols[0][3], -cols[1][3] - kp);
         let det = j11 * j22 - j12 * j21;
         if !(det.is_finite() && det != 0.0) {
@@ -660,7 +680,7 @@ fn solve_flexible(
     x: f64,
     y: f64,
     omega: f64,
-    kp: f64,
+    law: &Pivot,
     branch: Bistable,
     guess: PadMotion,
 ) -> Result<(PadMotion, PadLoads, bool), SolveError> {
@@ -686,14 +706,18 @@ fn solve_flexible(
         match solve_tilt(film, x, y, xi, omega, branch, tilt) {
             Ok((t, l, unloaded)) => {
                 tilt = t;
-                let g = l.radial - kp * xi;
+                let (fp, kp) = law.force(xi);
+                let g = l.radial - fp;
                 if unloaded && xi == 0.0 {
                     return Ok((PadMotion { tilt, ..Default::default() }, l, true));
                 }
                 if g > 0.0 {
                     lo = xi;
-                    // Fr only falls with ξ, so ξ + g/kpiv over-deflects: an upper bracket.
-                    hi = hi.min(xi + g / kp);
+                    // Fr only falls with ξ and the pivot force is convex in ξ (linear, or a Hertz
+                    // contact stiffening with load), so ξ + g/k_t over-deflects: an upper bracket.
+                    if kp > 0.0 {
+                        hi = hi.min(xi + g / kp);
+                    }
                 } else if g < 0.0 {
                     hi = xi;
                 } else {
@@ -703,7 +727,7 @@ fn solve_flexible(
                 // dFr/dξ with the tilt re-solved: −K_ξξ + K_ξδ K_δξ / K_δδ.
                 let (k22, k23, k32, k33) = (cols[0][2], cols[1][2], cols[0][3], cols[1][3]);
                 let dfr = if k22 != 0.0 { -k33 + k32 * k23 / k22 } else { -k33 };
-                next = xi - g / (dfr - kp);
+                next = if dfr - kp != 0.0 { xi - g / (dfr - kp) } else { xi + march };
             }
             Err(err @ (SolveError::FilmCollapse { .. } | SolveError::NoConvergence { .. })) => {
                 // Only a pinched pad (journal pressing in, e′ > 0) is helped by a larger deflection;
@@ -724,7 +748,8 @@ fn solve_flexible(
         if hi.is_finite() && ((next - xi).abs() <= tol || hi - lo <= 0.1 * tol) {
             let (t, l, u) = solve_tilt(film, x, y, next, omega, branch, tilt)?;
             // A collapsed bracket must hold a root (Fr jumps where a bistable pad changes state).
-            let g = l.radial - kp * next;
+            let (fp, kp) = law.force(next);
+            let g = l.radial - fp;
             if g.abs() > 1e-6 * (kp * cp).max(l.radial.abs()) {
                 return Err(SolveError::NoConvergence {
                     what: format!("pivot deflection at {:.1} deg (pivot force jumps)", pad.pivot_angle.to_degrees()),

@@ -50,6 +50,8 @@ pub struct PadGeometry {
     pub preload: f64,
     /// A fixed pad does not tilt and has no pivot (fixed-geometry bearings).
     pub fixed: bool,
+    /// The pivot's radial law (None: rigid; always None for a fixed pad).
+    pub pivot: Option<crate::pivot::Pivot>,
 }
 
 impl PadGeometry {
@@ -84,8 +86,6 @@ pub struct Bearing {
     pub pad_inertia: f64,
     /// Pad mass for the radial pivot DOF [kg]; 0 = massless.
     pub pad_mass: f64,
-    /// Radial pivot stiffness per pad [N/m]; `None` = rigid pivot.
-    pub pivot_stiffness: Option<f64>,
     /// Dynamic viscosity μ [Pa s].
     pub viscosity: f64,
     /// Density ρ [kg/m³].
@@ -111,13 +111,11 @@ impl Bearing {
     pub fn flow_model(&self) -> FlowModel {
         match self.transition_reynolds {
             None => FlowModel::Laminar,
-            Some(re_t) => {
-                FlowModel::Turbulent {
-                    re_per_omega_h: self.density * self.radius / self.viscosity,
-                    transition: re_t,
-                    turbulent: self.turbulent_reynolds.unwrap_or(crate::flow::TURBULENT_OVER_ONSET * re_t),
-                }
-            }
+            Some(re_t) => FlowModel::Turbulent {
+                re_per_omega_h: self.density * self.radius / self.viscosity,
+                transition: re_t,
+                turbulent: self.turbulent_reynolds.unwrap_or(crate::flow::TURBULENT_OVER_ONSET * re_t),
+            },
         }
     }
 
@@ -135,6 +133,11 @@ impl Bearing {
     /// The load that gives Sommerfeld number `s` at spin speed `omega`.
     pub fn load_for_sommerfeld(&self, omega: f64, s: f64) -> f64 {
         self.sommerfeld(omega, 1.0) / s
+    }
+
+    /// True when some pad's pivot gives way (a pivot deflection DOF).
+    pub fn has_flexible_pivots(&self) -> bool {
+        self.pads.iter().any(|p| p.pivot.is_some())
     }
 
     /// True when no pad can tilt (fixed-geometry bearing).

@@ -195,6 +195,40 @@ fn journal_fmu_agrees_with_tiltpad_simulate() {
 }
 
 #[test]
+fn flow_outputs_agree_with_tiltpad_simulate() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_tiltpad"))
+        .args(["simulate", &format!("{}/examples/five-pad-lbp.json", env!("CARGO_MANIFEST_DIR"))])
+        .args(["--duration", "0.002", "--output-interval", "5e-4", "--unbalance", "2e-4"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let names = ["power_loss", "inlet_flow", "side_flow", "outlet_flow"];
+    let cols: Vec<usize> = names.iter().map(|n| header.iter().position(|h| h == n).unwrap()).collect();
+    let u = unpack("five-pad-lbp.json", "journal", 2);
+    let f = Fmu2::new(&u);
+    assert_eq!(f.set("unbalance", 2e-4), OK);
+    f.init();
+    let mut t = 0.0;
+    for (k, line) in text.lines().skip(1).enumerate() {
+        if k > 0 {
+            assert_eq!(f.step(t, 5e-4), OK, "{}", f.messages());
+            t += 5e-4;
+        }
+        let row: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        let fmu = f.get(&names);
+        // One at a time (a host's habit): the same values.
+        let single: Vec<f64> = names.iter().map(|n| f.get(&[n])[0]).collect();
+        assert_eq!(fmu, single);
+        for (i, c) in cols.iter().enumerate() {
+            // The CSV has 7 significant digits.
+            assert!(common::rel(fmu[i], row[*c]) < 2e-6, "t {t}: {} {} vs CSV {}", names[i], fmu[i], row[*c]);
+        }
+    }
+}
+
+#[test]
 fn fmi2_state_rollback_is_bit_identical_and_instances_are_independent_on_threads() {
     let u = unpack("five-pad-lbp.json", "journal", 2);
     let run = |f: &Fmu2, t0: f64, n: usize| -> Vec<Vec<f64>> {

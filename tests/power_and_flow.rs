@@ -77,7 +77,10 @@ fn a_concentric_film_dissipates_petroffs_power_and_carries_the_couette_flow() {
     let arc = 120f64.to_radians();
     let petroff = b.viscosity * u * u * b.radius * arc * b.length / b.clearance;
     let couette = 0.5 * u * b.clearance * b.length;
-    println!("concentric pad: P = {:.6} W (Petroff {petroff:.6}), Q = {:.6e} m3/s (U C L / 2 = {couette:.6e})", f.power_loss, f.inlet);
+    println!(
+        "concentric pad: P = {:.6} W (Petroff {petroff:.6}), Q = {:.6e} m3/s (U C L / 2 = {couette:.6e})",
+        f.power_loss, f.inlet
+    );
     assert!((f.power_loss / petroff - 1.0).abs() < 1e-12, "{f:?}");
     assert!((f.shear_power / petroff - 1.0).abs() < 1e-12);
     assert!((f.inlet / couette - 1.0).abs() < 1e-12 && (f.outlet / couette - 1.0).abs() < 1e-12);
@@ -124,7 +127,10 @@ fn each_pad_closes_its_mass_balance() {
     let mut film = PadFilm::new(&b, 0);
     film.solve(&FilmState { y: 40e-6, ..Default::default() }, OMEGA).unwrap();
     let f = film.flow();
-    println!("whole film: in {:.6e}, out {:.6e}, side {:.6e}, imbalance {:.1e}", f.inlet, f.outlet, f.side, f.imbalance);
+    println!(
+        "whole film: in {:.6e}, out {:.6e}, side {:.6e}, imbalance {:.1e}",
+        f.inlet, f.outlet, f.side, f.imbalance
+    );
     assert!(f.side > 0.0 && f.imbalance.abs() < 1e-12 * f.inlet, "{f:?}");
     // Squeeze: the volume the closing film displaces leaves as flow.
     film.solve(&FilmState { y: 40e-6, vx: 5e-3, ..Default::default() }, OMEGA).unwrap();
@@ -140,7 +146,8 @@ fn each_pad_closes_its_mass_balance() {
         let mut model = BearingModel::new(bearing);
         let op = cfg.operating_point().unwrap().unwrap();
         let eq = equilibrium::equilibrium(&mut model, &op).unwrap();
-        let w = eq.pads.iter().filter(|p| !p.unloaded).map(|p| (p.flow.imbalance / p.flow.inlet).abs()).fold(0.0, f64::max);
+        let w =
+            eq.pads.iter().filter(|p| !p.unloaded).map(|p| (p.flow.imbalance / p.flow.inlet).abs()).fold(0.0, f64::max);
         worst.push(w);
     }
     println!("five-pad LBP, loaded pads: largest |imbalance| / inlet at 40, 80, 160 nodes: {worst:?}");
@@ -211,9 +218,44 @@ fn someyas_two_axial_groove_tables_friction_and_side_flow() {
             // Side flow: within 4 % up to ε 0.5; beyond, the film reforms in the upper land,
             // where the Swift–Stieber condition (not mass-conserving) adds leakage that grows
             // with ε (L/D 0.5: +3 % at 0.7, +6 % at 0.9; L/D 1: +5 % at 0.7, +13 % at 0.9).
-            let (lo, hi) = if eps <= 0.5 { (-0.04, 0.04) } else if eps < 0.9 { (0.0, 0.08) } else { (0.0, 0.15) };
+            let (lo, hi) = if eps <= 0.5 {
+                (-0.04, 0.04)
+            } else if eps < 0.9 {
+                (0.0, 0.08)
+            } else {
+                (0.0, 0.15)
+            };
             let dev = q / q_tab - 1.0;
             assert!(dev > lo && dev < hi, "side flow {q} vs {q_tab}");
+        }
+    }
+}
+
+#[test]
+fn transient_flows_at_rest_in_equilibrium_are_the_equilibrium_flows() {
+    use tiltpad::dynamics::{Inputs, ModelKind, Rotor, Settings, Simulation, SpeedProfile};
+    use tiltpad::equilibrium::BearingFlow;
+    // The nonlinear model re-solves each film at its state; the linear models carry the
+    // equilibrium's flows. Started in equilibrium and left alone, all three agree with it.
+    let b = common::example("five-pad-lbp.json");
+    let omega = 7000.0 * std::f64::consts::PI / 30.0;
+    let inputs = Inputs {
+        speed: SpeedProfile::Constant(omega),
+        static_load: [10670.0, 0.0],
+        external: [0.0; 2],
+        harmonics: vec![],
+    };
+    for kind in [ModelKind::Nonlinear, ModelKind::Kc, ModelKind::Synchronous] {
+        let mut sim =
+            Simulation::new(b.clone(), Rotor::rigid(50.0), kind, inputs.clone(), Settings::default()).unwrap();
+        sim.step(2e-3).unwrap();
+        let flows = sim.pad_flows().unwrap();
+        let eq = sim.equilibrium();
+        let power: f64 = flows.iter().map(|f| f.power_loss).sum();
+        assert!(common::rel(power, eq.power_loss()) < 1e-5, "{kind:?}: {power} vs {}", eq.power_loss());
+        let (now, then) = (BearingFlow::of(&flows), eq.flow());
+        for (a, e) in [(now.inlet, then.inlet), (now.side, then.side), (now.outlet, then.outlet)] {
+            assert!(common::rel(a, e) < 1e-5, "{kind:?}: {a} vs {e}");
         }
     }
 }

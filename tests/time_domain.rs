@@ -100,6 +100,20 @@ fn bridge_with_flexible_pivots() {
 }
 
 #[test]
+fn bridge_with_hertz_pivots() {
+    // Ball-in-socket pivots: the nonlinear model carries F(ξ) ∝ ξ^(3/2), the KC model its tangent
+    // at the equilibrium; small motion must not tell them apart.
+    let b = patched(
+        "five-pad-lbp.json",
+        &[
+            ("pivot_stiffness", serde_json::Value::Null),
+            ("pivot", serde_json::json!({"type": "ball_in_socket", "radius": 12.7e-3, "seat_radius": 13.0e-3})),
+        ],
+    );
+    bridge(b, Rotor::rigid(100.0), "Hertz pivots");
+}
+
+#[test]
 fn bridge_with_pad_inertia_and_mass() {
     // Steel pads: tilt and pivot are dynamic states with inertia and mass.
     let b = patched(

@@ -336,7 +336,7 @@ pub fn documentation(setup: &Setup, guid: &str, bearing_name: &str) -> String {
         "FMU state get/set/serialise captures everything that shapes the future (states, integrator memory, inputs, parameters, the host's tolerance, start and stop time, time): a rollback reproduces the run bit for bit. A deserialised state is checked value by value (the same checks as the setters) before it is accepted. The rerun_target string is not part of the state.".into(),
         "Directional derivatives: the film force with respect to journal position and velocity is the core's linearisation (pad film matrices with the massless pad constraints condensed); other direct dependencies (on the speed) by central differences; the state is restored exactly afterwards.".into(),
         "KC and synchronous models: min_film_thickness is computed from their own displacements (journal, pad tilts and pivot deflections; the synchronous model's pads at the equilibrium tilts of the current speed). They have no pressure field: max_pressure is the largest pressure of the static equilibrium at the current speed.".into(),
-        "The bearing file used is resources/bearing.json; the parameters viscosity and pivot_stiffness override it.".into(),
+        "The bearing file used is resources/bearing.json; the parameters viscosity and pivot_stiffness (where present) override it.".into(),
         "Outputs read after inputs were set, without a step in between, are evaluated for the new inputs (the film force depends directly on the speed and, in a bearing FMU, on the journal); this is also answered in FMI 3 step mode.".into(),
     ];
     if setup.coupling == Coupling::Bearing {

@@ -64,6 +64,7 @@ pub fn setup_for(config_text: &str, coupling: Coupling, version: Version) -> Res
         rerun: cfg!(feature = "rerun"),
         pads: bearing.pads.len(),
         thermal: bearing.thermal.is_some(),
+        pivot_parameter: cfg.has_uniform_linear_pivots(),
         max_speed: limits.max_speed,
         max_force: limits.max_force,
         starts: Starts {

@@ -154,6 +154,7 @@ mod tests {
             },
             rerun: false,
             thermal: false,
+            pivot_parameter: true,
             max_speed: 3937.0,
             max_force: 3.1e5,
         }

@@ -208,9 +208,18 @@ pub enum Output {
     PadLoad,
     MinFilm,
     MaxPressure,
+    PowerLoss,
+    InletFlow,
+    SideFlow,
+    OutletFlow,
 }
 
 impl Output {
+    /// Computed from the pads' flows (one more film solve per pad, nonlinear model).
+    pub fn is_flow(self) -> bool {
+        matches!(self, Output::PowerLoss | Output::InletFlow | Output::SideFlow | Output::OutletFlow)
+    }
+
     /// A value per pad (an array in FMI 3).
     pub fn per_pad(self) -> bool {
         matches!(self, Output::PadTilt | Output::PadPivot | Output::PadLoad)
@@ -285,6 +294,10 @@ pub struct Setup {
     /// temperature field (no `viscosity` parameter).
     #[serde(default)]
     pub thermal: bool,
+    /// The bearing file's pivots are one linear stiffness (or rigid): a `pivot_stiffness`
+    /// parameter. Hertz contact or per-pad pivots are taken from the file as they are.
+    #[serde(default)]
+    pub pivot_parameter: bool,
     /// Largest speed [rad/s] and force magnitude [N] the model accepts (from the bearing's
     /// size, see `tiltpad::dynamics::InputLimits`).
     pub max_speed: f64,
@@ -322,6 +335,8 @@ pub const UNITS: &[(&str, [i32; 4], &[(&str, f64)])] = &[
     ("kg.m", [1, 1, 0, 0], &[("g.mm", 1e6)]),
     ("Pa", [1, -1, -2, 0], &[("MPa", 1e-6)]),
     ("Pa.s", [1, -1, -1, 0], &[("mPa.s", 1e3)]),
+    ("W", [1, 2, -3, 0], &[("kW", 1e-3)]),
+    ("m3/s", [0, 3, -1, 0], &[("l/min", 6e4)]),
     ("rad", [0, 0, 0, 1], &[("deg", 57.29577951308232)]),
     ("rad/s", [0, 0, -1, 1], &[("rpm", 9.549296585513721)]),
 ];
@@ -437,17 +452,19 @@ fn rows(setup: &Setup) -> Vec<Row> {
                 .bounds(Some(0.0), None),
         );
     }
-    r.push(
-        row(
-            "pivot_stiffness",
-            P(Param::PivotStiffness),
-            Some("N/m"),
-            "Radial pivot stiffness per pad; 0 = rigid pivots",
-        )
-        .start(s.pivot_stiffness)
-        .display("MN/m")
-        .bounds(Some(0.0), None),
-    );
+    if setup.pivot_parameter {
+        r.push(
+            row(
+                "pivot_stiffness",
+                P(Param::PivotStiffness),
+                Some("N/m"),
+                "Radial pivot stiffness per pad; 0 = rigid pivots",
+            )
+            .start(s.pivot_stiffness)
+            .display("MN/m")
+            .bounds(Some(0.0), None),
+        );
+    }
     r.push(
         row("model", P(Param::Model), None, format!("Bearing model: {}", enum_text(&MODEL_TYPE)))
             .ty(Type::Enum(&MODEL_TYPE))
@@ -596,6 +613,22 @@ fn rows(setup: &Setup) -> Vec<Row> {
         row("max_pressure", O(Output::MaxPressure), Some("Pa"), "Largest film pressure over all pads (nonlinear model). The KC and synchronous models have no pressure field: they report the largest pressure of the static equilibrium at the current speed")
             .display("MPa"),
     );
+    let flows = "(nonlinear model: the films at the current state; KC and synchronous: the static equilibrium at the current speed; a thermal bearing's temperature field is the start's, frozen)";
+    r.push(
+        row("power_loss", O(Output::PowerLoss), Some("W"), format!("Viscous power dissipated in all films {flows}"))
+            .display("kW"),
+    );
+    for (name, out, what) in [
+        (
+            "inlet_flow",
+            Output::InletFlow,
+            "Oil flow entering the pads at their leading edges (what the supply must at least provide)",
+        ),
+        ("side_flow", Output::SideFlow, "Oil flow leaking out at the pads' sides"),
+        ("outlet_flow", Output::OutletFlow, "Oil flow leaving the pads at their trailing edges"),
+    ] {
+        r.push(row(name, O(out), Some("m3/s"), format!("{what} {flows}")).display("l/min"));
+    }
     r
 }
 
@@ -652,7 +685,13 @@ pub fn dependencies(setup: &Setup, output: Output) -> Vec<Input> {
     let bearing = setup.coupling == Coupling::Bearing;
     let position = [Input::Journal(Motion::X), Input::Journal(Motion::Y)];
     match output {
-        Output::BearingForce(_) | Output::MaxPressure | Output::PadLoad => {
+        Output::BearingForce(_)
+        | Output::MaxPressure
+        | Output::PadLoad
+        | Output::PowerLoss
+        | Output::InletFlow
+        | Output::SideFlow
+        | Output::OutletFlow => {
             let mut d = vec![Input::Speed];
             if bearing {
                 d.extend(Motion::ALL.map(Input::Journal));

@@ -120,6 +120,10 @@ pub struct PadOut {
     pub pivot_angle_deg: f64,
     pub tilt: f64,
     pub pivot_displacement: f64,
+    /// The pivot's tangent stiffness at this load [N/m] (a Hertz pivot's depends on it); absent
+    /// for a rigid pivot or a fixed pad.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pivot_stiffness: Option<f64>,
     pub min_film: f64,
     pub max_pressure: f64,
     pub load: f64,
@@ -268,6 +272,7 @@ pub fn point(
                     pivot_angle_deg: g.pivot_angle.to_degrees(),
                     tilt: p.tilt,
                     pivot_displacement: p.pivot,
+                    pivot_stiffness: g.pivot.map(|law| law.stiffness(p.pivot)),
                     min_film: p.loads.min_film,
                     max_pressure: p.loads.max_pressure,
                     load: p.load(),
@@ -370,7 +375,12 @@ pub fn print_table(name: &str, p: &Point, dimensionless: bool) {
         if thermal { "  Tin [C]  Tmax [C]   Tte [C] mu_eff [mPa s]" } else { "" }
     );
     for pad in &e.pads {
-        let temps = match (pad.inlet_temperature, pad.max_temperature, pad.trailing_edge_temperature, pad.effective_viscosity) {
+        let temps = match (
+            pad.inlet_temperature,
+            pad.max_temperature,
+            pad.trailing_edge_temperature,
+            pad.effective_viscosity,
+        ) {
             (Some(a), Some(b), Some(c), Some(m)) => {
                 format!(" {} {} {} {}", cell(a, 9, 2), cell(b, 9, 2), cell(c, 9, 2), cell(m * 1e3, 14, 3))
             }

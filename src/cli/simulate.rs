@@ -6,8 +6,10 @@ use std::path::PathBuf;
 use super::plot_time::{Sample, TimePlot};
 use super::rotor::{RotorArgs, setup};
 use super::{Failure, operating, print_warnings, svg_path};
-use crate::dynamics::{Inputs, ModelKind, Settings, SimError, Simulation, SpeedProfile};
+use crate::dynamics::{Inputs, ModelKind, Outputs, Settings, SimError, Simulation, SpeedProfile};
+use crate::equilibrium::BearingFlow;
 use crate::error::InputError;
+use crate::film::PadFlow;
 use crate::geometry::rad_s_to_rpm;
 use crate::plausibility;
 
@@ -111,12 +113,19 @@ pub fn csv_header(pads: usize, disk: bool) -> String {
     for k in 1..=pads {
         h.push_str(&format!(",pad{k}_pivot"));
     }
-    h.push_str(",max_pressure");
+    h.push_str(",max_pressure,power_loss,inlet_flow,side_flow,outlet_flow");
     h
 }
 
-fn csv_row(sim: &Simulation, out: &mut dyn Write) -> std::io::Result<()> {
+fn csv_row(sim: &mut Simulation, out: &mut dyn Write) -> Result<(), Failure> {
+    // The flows cost one film solve per pad (nonlinear model): once per row.
+    let flows = sim.pad_flows().map_err(sim_failure)?;
     let o = sim.outputs();
+    let io = |e: std::io::Error| Failure::Io(format!("writing CSV: {e}"));
+    write_row(&o, sim.state().angle, &flows, out).map_err(io)
+}
+
+fn write_row(o: &Outputs, angle: f64, flows: &[PadFlow], out: &mut dyn Write) -> std::io::Result<()> {
     write!(
         out,
         "{:.9e},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e}",
@@ -132,7 +141,7 @@ fn csv_row(sim: &Simulation, out: &mut dyn Write) -> std::io::Result<()> {
     for p in &o.pads {
         write!(out, ",{:.9e}", p.tilt)?;
     }
-    write!(out, ",{:.6e},{:.9e}", o.min_film, sim.state().angle)?;
+    write!(out, ",{:.6e},{:.9e}", o.min_film, angle)?;
     if let Some(d) = o.disk {
         write!(out, ",{:.9e},{:.9e},{:.9e},{:.9e}", d[0], d[1], d[2], d[3])?;
     }
@@ -142,7 +151,9 @@ fn csv_row(sim: &Simulation, out: &mut dyn Write) -> std::io::Result<()> {
     for p in &o.pads {
         write!(out, ",{:.9e}", p.pivot)?;
     }
-    writeln!(out, ",{:.6e}", o.max_pressure)
+    let total = BearingFlow::of(flows);
+    let power: f64 = flows.iter().map(|f| f.power_loss).sum();
+    writeln!(out, ",{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}", o.max_pressure, power, total.inlet, total.side, total.outlet)
 }
 
 pub fn run(a: &Args) -> Result<(), Failure> {
@@ -183,7 +194,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     };
     let io = |e: std::io::Error| Failure::Io(format!("writing CSV: {e}"));
     writeln!(out, "{}", csv_header(n_pads, has_disk)).map_err(io)?;
-    csv_row(&sim, &mut *out).map_err(io)?;
+    csv_row(&mut sim, &mut *out)?;
     let mut plot = a.plot.as_ref().map(|_| {
         let eq = sim.equilibrium();
         TimePlot::new([eq.x, eq.y], a.speed_profile.is_some())
@@ -231,7 +242,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
             stopped = Some(e);
             break;
         }
-        csv_row(&sim, &mut *out).map_err(io)?;
+        csv_row(&mut sim, &mut *out)?;
         if let Some(p) = plot.as_mut() {
             p.push(Sample::of(&sim));
         }

@@ -81,7 +81,7 @@ impl StateLayout {
                     s.tilt_rate = next();
                     s.tilt_algebraic = b.pad_inertia == 0.0;
                 }
-                if b.pivot_stiffness.is_some() {
+                if p.pivot.is_some() {
                     s.pivot = next();
                     if b.pad_mass > 0.0 || algebraic {
                         s.pivot_rate = next();

@@ -662,6 +662,19 @@ impl Simulation {
         self.system.bearing.pressure_fields()
     }
 
+    /// Each pad's flows and viscous power at the current state. The nonlinear model solves each
+    /// film once more for them (so ask once per output row, not per step of a host); the linear
+    /// models report those of the static equilibrium at the current speed (they have no film of
+    /// their own). A thermal bearing's temperature field is the equilibrium's, frozen.
+    pub fn pad_flows(&mut self) -> Result<Vec<crate::film::PadFlow>, SimError> {
+        self.pack();
+        let omega = self.inputs.speed.at(self.state.time).0;
+        let time = self.state.time;
+        self.system
+            .pad_flows(omega, &self.y, &self.rates)
+            .map_err(|e| SimError::Stopped { time, reason: e.to_string() })
+    }
+
     /// The film thickness below which a step stops [m].
     pub fn min_film_limit(&self) -> f64 {
         self.system.min_film

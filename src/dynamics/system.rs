@@ -203,6 +203,17 @@ impl System {
         self.bearing.min_film(&self.layout, omega, &journal, y)
     }
 
+    /// Each pad's flows and power at the state `y` with the condensed rates `rates`.
+    pub fn pad_flows(
+        &mut self,
+        omega: f64,
+        y: &[f64],
+        rates: &[PadRates],
+    ) -> Result<Vec<crate::film::PadFlow>, SolveError> {
+        let journal = self.journal(y);
+        self.bearing.pad_flows(&self.layout, omega, &journal, y, rates)
+    }
+
     /// `∂(Fx, Fy)/∂(x, y, ẋ, ẏ)` from the outputs' rows with the pad states held and algebraic
     /// rates following their constraints (the linearisation a co-simulation master couples with).
     pub fn force_jacobian(&self, jac: &DMatrix<f64>, out: &DMatrix<f64>) -> [[f64; 4]; 2] {

@@ -44,6 +44,23 @@ pub struct PadFlow {
     pub shear_power: f64,
 }
 
+impl PadFlow {
+    /// `(1 − w) a + w b`, field by field (the linear models' flows between two table speeds).
+    pub fn blend(a: &PadFlow, b: &PadFlow, w: f64) -> PadFlow {
+        let mix = |u: f64, v: f64| u + w * (v - u);
+        PadFlow {
+            inlet: mix(a.inlet, b.inlet),
+            outlet: mix(a.outlet, b.outlet),
+            side: mix(a.side, b.side),
+            squeeze: mix(a.squeeze, b.squeeze),
+            imbalance: mix(a.imbalance, b.imbalance),
+            power_loss: mix(a.power_loss, b.power_loss),
+            power_loss_full_film: mix(a.power_loss_full_film, b.power_loss_full_film),
+            shear_power: mix(a.shear_power, b.shear_power),
+        }
+    }
+}
+
 /// The same, cell by cell along the arc, for the thermal march: node cell `i` lies between
 /// θ-faces `i` and `i + 1`; the two half cells at the edges are in `edge_power`.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -145,11 +162,7 @@ impl PadFilm {
             // End leakage: both ends, c ∂z̄p̄ at the boundary face, over the cell's Δθ.
             let end = 2.0 * c * p(i, 1) / dz * dth;
             // The edge strips' Couette decrease leaves at the sides (where they are not streamers).
-            let strip = if cav(i, 1) {
-                0.0
-            } else {
-                dz * 6.0 * omega * (self.h_face[i] - self.h_face[i + 1])
-            };
+            let strip = if cav(i, 1) { 0.0 } else { dz * 6.0 * omega * (self.h_face[i] - self.h_face[i + 1]) };
             cells.side[i] = flow_scale * (end + strip);
             side_total += cells.side[i];
             // Squeeze: 12 ∂t h̄ over the interior rows (the rhs holds −6Ω ∂θh̄ − 12 ∂t h̄).

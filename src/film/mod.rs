@@ -23,8 +23,8 @@ mod flows;
 mod lcp;
 mod modal;
 
-pub use flows::PadFlow;
 pub(crate) use flows::CellFlows;
+pub use flows::PadFlow;
 
 use nalgebra::{Matrix4, Vector4};
 
@@ -66,6 +66,9 @@ pub struct PadLoads {
     pub max_pressure: f64,
     /// False when the whole film is cavitated (the pad carries nothing).
     pub loaded: bool,
+    /// The film is uniform (parallel to the journal) and unpressurised but flooded: it carries
+    /// nothing, and its perturbations are those of a full film (see [`PadFilm::solve`]).
+    pub flooded: bool,
 }
 
 /// Film stiffness and damping matrices of one pad in q = (x, y, δ, ξ):
@@ -451,6 +454,26 @@ impl PadFilm {
         }
         self.omega = omega;
 
+        // A uniform film at rest (parallel to the journal, nothing squeezing): p = 0, and the
+        // film is flooded (every gap between pads is full of supply oil). A small perturbation
+        // raises the pressure on one side and lowers it on the other; the oil is at the supply
+        // pressure and cavitates only well below it, so both signs persist and the film responds
+        // as a full film: its perturbations are solved without cavitation (the limit of a pad
+        // whose preload goes to 0, whose film is then whole).
+        let h_spread =
+            self.h_face.iter().fold(f64::MIN, |a, &h| a.max(h)) - self.h_face.iter().fold(f64::MAX, |a, &h| a.min(h));
+        let rhs_scale = 1e-9 * 6.0 * omega.abs().max(1.0);
+        if self.cavitation != Cavitation::None && h_spread <= 1e-9 && self.rhs.iter().all(|&b| b.abs() <= rhs_scale) {
+            modal::factor(m, &self.a_face, &self.c_node, self.inv_dt2, &self.eig, &mut self.inv_d);
+            self.field.fill(0.0);
+            self.modes.fill(0.0);
+            self.cavitated.fill(false);
+            self.path = Path::Modal;
+            self.last_lcp_steps = 0;
+            self.solved = true;
+            self.last_loads = PadLoads { min_film, loaded: false, flooded: true, ..Default::default() };
+            return Ok(self.last_loads);
+        }
         // Nothing drives pressure (the film diverges everywhere and nothing squeezes in): with an
         // M-matrix operator the complementarity solution is exactly p = 0.
         if self.cavitation != Cavitation::None && self.rhs.iter().all(|&b| b <= 0.0) {

@@ -9,7 +9,7 @@
 //! | `ns/journal/position` | geometry_msgs/PointStamped | journal centre [m] |
 //! | `ns/journal/velocity` | geometry_msgs/Vector3Stamped | journal velocity [m/s] |
 //! | `ns/bearing_force` | geometry_msgs/WrenchStamped | film force on the journal [N] |
-//! | `/diagnostics` | diagnostic_msgs/DiagnosticArray | OK / WARN (film near the stop limit, behind real time) / ERROR (stopped), with minimum film and maximum pressure |
+//! | `/diagnostics` | diagnostic_msgs/DiagnosticArray | OK / WARN (film near the stop limit, behind real time) / ERROR (stopped), with minimum film, maximum pressure, power loss and inlet/side/outlet flow |
 //! | `/clock` | rosgraph_msgs/Clock | simulated time (for `use_sim_time` nodes) |
 //! | `ns/cmd/speed` (sub) | std_msgs/Float64 | shaft speed [rad/s] |
 //! | `ns/cmd/external_force`, `ns/cmd/static_load` (sub) | geometry_msgs/Vector3 | force on the journal [N] (x, y; z = 0) |

@@ -38,7 +38,7 @@ impl Walther {
             if !(t.is_finite() && (-50.0..=300.0).contains(&t)) {
                 return Err(InputError::new(format!("{field}[{k}][0]"), t, "a temperature in [-50, 300] °C"));
             }
-            if !(nu.is_finite() && nu >= 2.0 && nu <= 1e5) {
+            if !(nu.is_finite() && (2.0..=1e5).contains(&nu)) {
                 return Err(InputError::new(
                     format!("{field}[{k}][1]"),
                     nu,
@@ -55,7 +55,11 @@ impl Walther {
             ));
         }
         if nu2 > nu1 {
-            return Err(InputError::new(field, format!("{nu1} mm²/s at {t1} °C, {nu2} at {t2} °C"), "a viscosity that falls with temperature"));
+            return Err(InputError::new(
+                field,
+                format!("{nu1} mm²/s at {t1} °C, {nu2} at {t2} °C"),
+                "a viscosity that falls with temperature",
+            ));
         }
         let z = |nu: f64| (nu + SHIFT).log10().log10();
         let (l1, l2) = ((t1 + KELVIN).log10(), (t2 + KELVIN).log10());

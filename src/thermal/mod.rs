@@ -111,6 +111,9 @@ pub struct PadTemperatures {
     pub mean: f64,
     /// The viscosity at the mean temperature [Pa s].
     pub effective_viscosity: f64,
+    /// Heat the pad's oil carries away, ρ c_p (Q_out T_te + Σ Q_side T − Q_in T_in) [W]: in this
+    /// adiabatic model, the pad's power loss (to the film's mass balance).
+    pub heat_to_oil: f64,
 }
 
 /// The temperature along one pad: at its θ-faces and nodes (as the film's viscosity profile).
@@ -119,11 +122,13 @@ struct Profile {
     faces: Vec<f64>,
     nodes: Vec<f64>,
     trailing: f64,
+    /// ρ c_p (Q_out T_te + Σ Q_side T − Q_in T_in) of the march that made it [W].
+    heat: f64,
 }
 
 impl Profile {
     fn uniform(n: usize, t: f64) -> Self {
-        Profile { faces: vec![t; n + 1], nodes: vec![t; n], trailing: t }
+        Profile { faces: vec![t; n + 1], nodes: vec![t; n], trailing: t, heat: 0.0 }
     }
 }
 
@@ -139,6 +144,8 @@ fn march(cells: &CellFlows, couette: &[f64], t_in: f64, rho_c: f64, out: &mut Pr
         out.nodes[i] = 0.5 * (out.faces[i] + out.faces[i + 1]);
     }
     out.trailing = out.faces[n] + cells.edge_power[1] / (rho_c * q(n));
+    let side: f64 = (0..n).map(|i| cells.side[i] * out.faces[i + 1]).sum();
+    out.heat = rho_c * (q(n) * out.trailing + side - q(0) * t_in);
 }
 
 /// The pads in the order the oil meets them (by leading edge in the direction of rotation),
@@ -178,11 +185,8 @@ pub fn thermal_equilibrium(
     let rho_c = lub.density * lub.specific_heat;
     let pads = model.films.len();
     let up = upstream(model);
-    let mut profiles: Vec<Profile> = model
-        .films
-        .iter()
-        .map(|f| Profile::uniform(f.arc_positions().1.len(), thermal.supply_temperature))
-        .collect();
+    let mut profiles: Vec<Profile> =
+        model.films.iter().map(|f| Profile::uniform(f.arc_positions().1.len(), thermal.supply_temperature)).collect();
     let mut next = profiles.clone();
     let mut cells: Vec<CellFlows> = vec![CellFlows::default(); pads];
     let mut eq = match start {
@@ -261,6 +265,7 @@ pub fn thermal_equilibrium(
                     trailing_edge: pr.trailing,
                     mean,
                     effective_viscosity: lub.viscosity(mean),
+                    heat_to_oil: next[k].heat,
                 });
             }
             eq.thermal_iterations = iteration + 1;
@@ -272,5 +277,9 @@ pub fn thermal_equilibrium(
             *v = v.clamp(thermal.supply_temperature - 50.0, MAX_TEMPERATURE);
         }
     }
-    Err(SolveError::NoConvergence { what: "the thermal model's temperature field".into(), iterations: MAX_ITERATIONS, residual: f64::NAN })
+    Err(SolveError::NoConvergence {
+        what: "the thermal model's temperature field".into(),
+        iterations: MAX_ITERATIONS,
+        residual: f64::NAN,
+    })
 }

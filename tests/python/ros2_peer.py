@@ -228,6 +228,15 @@ if mode == "state":
     if len(clocks) < 10 or any(b < a for a, b in zip(clocks, clocks[1:])):
         fail(f"/clock: {clocks[:5]} ...")
     levels = {diag_values(d)[0] for d in received["diagnostics"]}
+    # Power loss and flows: a positive power, and the film's mass balance inlet = side + outlet
+    # (up to the squeeze of a journal in motion).
+    kv = diag_values(received["diagnostics"][-1])[2]
+    try:
+        power, inlet, side, outlet = (float(kv[k]) for k in ("power_loss [W]", "inlet_flow [m3/s]", "side_flow [m3/s]", "outlet_flow [m3/s]"))
+    except (KeyError, ValueError) as e:
+        fail(f"diagnostics lack the power loss and flows ({e}): {kv}")
+    if not (power > 0 and inlet > 0 and abs(inlet - side - outlet) < 0.05 * inlet):
+        fail(f"power loss / flows implausible: {kv}")
     # A short rosbag2 of the raw samples, read back with rosbags.
     from pathlib import Path
 

@@ -42,7 +42,7 @@ impl LinearBearing {
         rates: &mut [PadRates],
     ) -> Result<BearingOutput, SolveError> {
         let LinearBearing { kind, table, params, radial } = self;
-        let (params, kind) = (*params, *kind);
+        let kind = *kind;
         let (point, model) = table.at(omega)?;
         let films = &model.films;
         let max_pressure = point.pads.iter().map(|p| p.max_pressure).fold(0.0, f64::max);
@@ -68,10 +68,13 @@ impl LinearBearing {
             let mut rate = PadRates::default();
             let v0 = pad_values(s, y, &rate);
             out.min_film = out.min_film.min(films[k].min_film(&film_state(j, &v0)));
+            // The pivot's law linearised at the equilibrium deflection, like the film.
+            let (f0, k0) = params.pivot_force(k, pad.pivot);
+            let pivot_force = |xi: f64| f0 + k0 * (xi - pad.pivot);
             if !pad.loaded {
                 radial[k] = 0.0;
                 rates[k] = rate;
-                write_pad_rows(s, &params, &v0, 0.0, 0.0, false, dy);
+                write_pad_rows(s, params, &v0, 0.0, 0.0, pivot_force(v0[2]), false, dy);
                 continue;
             }
             let q = Vector4::new(j.x - point.x, j.y - point.y, v0[0] - pad.tilt, v0[2] - pad.pivot);
@@ -84,9 +87,8 @@ impl LinearBearing {
             let massless_pivot = s.pivot.is_some() && s.pivot_rate.is_none();
             if massless_tilt || massless_pivot {
                 let f = force(&rate);
-                let kp = params.kpiv.unwrap_or(0.0);
                 let r_tilt = if massless_tilt { f[2] } else { 0.0 };
-                let r_piv = if massless_pivot { f[3] - kp * v0[2] } else { 0.0 };
+                let r_piv = if massless_pivot { f[3] - pivot_force(v0[2]) } else { 0.0 };
                 let bm = &pad.damping;
                 match (massless_tilt, massless_pivot) {
                     (true, false) => rate.tilt_rate += r_tilt / bm[(2, 2)],
@@ -103,7 +105,7 @@ impl LinearBearing {
             let f = force(&rate);
             radial[k] = f[3];
             let v = pad_values(s, y, &rate);
-            write_pad_rows(s, &params, &v, f[2], f[3], true, dy);
+            write_pad_rows(s, params, &v, f[2], f[3], pivot_force(v[2]), true, dy);
             out.fx += f[0];
             out.fy += f[1];
         }
@@ -117,7 +119,7 @@ impl LinearBearing {
         omega: f64,
         mut add: impl FnMut(Row, usize, f64),
     ) -> Result<(), SolveError> {
-        let params = self.params;
+        let params = &self.params;
         let kind = self.kind;
         let (point, _) = self.table.at(omega)?;
         if kind == ModelKind::Synchronous {
@@ -133,7 +135,8 @@ impl LinearBearing {
         let zero = Matrix4::zeros();
         for (k, pad) in point.pads.iter().enumerate() {
             let (kk, bb) = if pad.loaded { (&pad.stiffness, &pad.damping) } else { (&zero, &zero) };
-            add_pad_jacobian(layout, k, &layout.pads[k], &params, kk, bb, pad.loaded, &mut add);
+            let k0 = params.pivot_force(k, pad.pivot).1;
+            add_pad_jacobian(layout, k, &layout.pads[k], params, kk, bb, k0, pad.loaded, &mut add);
         }
         Ok(())
     }

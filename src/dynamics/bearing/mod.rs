@@ -63,17 +63,23 @@ pub struct PadRates {
 pub(crate) const PIVOT_REGULARISATION: f64 = 1e-6;
 
 /// Pad parameters shared by the nonlinear and KC models.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(crate) struct PadParams {
     pub inertia: f64,
     pub mass: f64,
-    pub kpiv: Option<f64>,
+    /// Each pad's pivot law (None: rigid).
+    pub pivots: Vec<Option<crate::pivot::Pivot>>,
     /// Damping scales [N m s, N s/m] that make the algebraic rows (moment, pivot force) rates.
     pub tilt_scale: f64,
     pub pivot_scale: f64,
 }
 
 impl PadParams {
+    /// Pad `pad`'s pivot force at deflection ξ and its tangent stiffness (0, 0 when rigid).
+    pub fn pivot_force(&self, pad: usize, xi: f64) -> (f64, f64) {
+        self.pivots[pad].map_or((0.0, 0.0), |law| law.force(xi))
+    }
+
     pub fn of(b: &crate::geometry::Bearing) -> Self {
         // The squeeze damping of a film of the bearing's size: μ L R³ / Cp³ (per metre of radial
         // motion), times Rpiv² for a tilt.
@@ -82,7 +88,7 @@ impl PadParams {
         PadParams {
             inertia: b.pad_inertia,
             mass: b.pad_mass,
-            kpiv: b.pivot_stiffness,
+            pivots: b.pads.iter().map(|g| g.pivot).collect(),
             tilt_scale: scale * rpiv * rpiv,
             pivot_scale: scale,
         }
@@ -125,18 +131,20 @@ fn condensed_dofs(s: &PadSlots) -> ([usize; 2], usize) {
     (z, n)
 }
 
-/// Write one pad's derivatives (or residuals) into `dy` from its DOF values `v` and its film
-/// moment and radial force; `loaded` false: the film exerts nothing and constrains nothing.
+/// Write one pad's derivatives (or residuals) into `dy` from its DOF values `v`, its film
+/// moment and radial force, and its pivot's force at v's deflection; `loaded` false: the film
+/// exerts nothing and constrains nothing.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn write_pad_rows(
     s: &PadSlots,
     p: &PadParams,
     v: &[f64; 4],
     moment: f64,
     radial: f64,
+    pivot_force: f64,
     loaded: bool,
     dy: &mut [f64],
 ) {
-    let kp = p.kpiv.unwrap_or(0.0);
     if let Some(i) = s.tilt {
         dy[i] = v[1];
     }
@@ -150,9 +158,9 @@ pub(crate) fn write_pad_rows(
     }
     if let Some(i) = s.pivot_rate {
         dy[i] = if s.pivot_algebraic {
-            (radial - kp * v[2]) / p.pivot_scale - eps * v[3]
+            (radial - pivot_force) / p.pivot_scale - eps * v[3]
         } else {
-            (radial - kp * v[2]) / p.mass
+            (radial - pivot_force) / p.mass
         };
     }
 }
@@ -169,7 +177,9 @@ pub(crate) enum Row {
 /// Add one pad's contribution to the system Jacobian from its film matrices K, B (at the state
 /// of the evaluation; zero for an unloaded pad): the film force rows, and the pad's own rows,
 /// with condensed massless rates eliminated through their constraints:
-/// `dz/dw = −(∂C/∂z)⁻¹ ∂C/∂w`, `C = (M, Fr − kpiv ξ)`.
+/// `dz/dw = −(∂C/∂z)⁻¹ ∂C/∂w`, `C = (M, Fr − F_pivot(ξ))`, with the pivot's tangent stiffness
+/// `kp` at the evaluation.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn add_pad_jacobian(
     layout: &StateLayout,
     pad: usize,
@@ -177,6 +187,7 @@ pub(crate) fn add_pad_jacobian(
     p: &PadParams,
     k: &Matrix4<f64>,
     b: &Matrix4<f64>,
+    kp: f64,
     loaded: bool,
     mut add: impl FnMut(Row, usize, f64),
 ) {
@@ -184,8 +195,7 @@ pub(crate) fn add_pad_jacobian(
     // Local DOFs l = x, y, δ, ξ, ẋ, ẏ, δ̇, ξ̇ and their columns in y (None: not a state).
     let cols: [Option<usize>; 8] =
         [Some(j), Some(j + 1), s.tilt, s.pivot, Some(j + 2), Some(j + 3), s.tilt_rate, s.pivot_rate];
-    let kp = p.kpiv.unwrap_or(0.0);
-    // ∂F_a/∂l for the loads F = (Fx, Fy, M, Fr − kpiv ξ).
+    // ∂F_a/∂l for the loads F = (Fx, Fy, M, Fr − F_pivot(ξ)).
     let partial = |a: usize, l: usize| {
         let v = if l < 4 { -k[(a, l)] } else { -b[(a, l - 4)] };
         if a == 3 && l == 3 { v - kp } else { v }
@@ -327,6 +337,33 @@ impl BearingDynamics {
                     Err(_) => f64::NAN,
                 }
             }
+        }
+    }
+
+    /// Each pad's flows and power at the state `y` with the condensed rates `rates`: the
+    /// nonlinear model solves every film there (one solve per pad); the linear models have no
+    /// film of their own and report those of the equilibrium at the speed `omega`.
+    pub fn pad_flows(
+        &mut self,
+        layout: &StateLayout,
+        omega: f64,
+        j: &Journal,
+        y: &[f64],
+        rates: &[PadRates],
+    ) -> Result<Vec<crate::film::PadFlow>, SolveError> {
+        match self {
+            BearingDynamics::Nonlinear(b) => b
+                .model
+                .films
+                .iter_mut()
+                .zip(&layout.pads)
+                .zip(rates)
+                .map(|((film, s), r)| {
+                    film.solve(&film_state(j, &pad_values(s, y, r)), omega)?;
+                    Ok(film.flow())
+                })
+                .collect(),
+            BearingDynamics::Linear(b) => Ok(b.table.at(omega)?.0.pads.iter().map(|p| p.flow).collect()),
         }
     }
 

@@ -1,6 +1,6 @@
 //! The nonlinear bearing: every evaluation solves the Reynolds equation of every pad.
 //!
-//! Massless DOFs in the condensed layout are solved from their constraints (M = 0, Fr = kpiv ξ)
+//! Massless DOFs in the condensed layout are solved from their constraints (M = 0, Fr = F_pivot(ξ))
 //! by Newton on the rates with the film's own damping columns (∂M/∂δ̇ = −B_δδ). While the
 //! cavitated set holds the film is linear in the rates, so one Newton step is exact and the
 //! second solve only confirms it; the iteration fails with an error, not a silent value, if it
@@ -51,14 +51,15 @@ impl NonlinearBearing {
         rates: &mut [PadRates],
     ) -> Result<BearingOutput, SolveError> {
         let mut out = BearingOutput { min_film: f64::INFINITY, ..Default::default() };
-        let params = self.params;
+        let params = &self.params;
         for (k, film) in self.model.films.iter_mut().enumerate() {
             let s = &layout.pads[k];
-            let (rate, loads) = solve_condensed(film, s, &params, j, y, warm[k], omega, MAX_RATE_ITERATIONS)?;
+            let (rate, loads) = solve_condensed(film, s, params, k, j, y, warm[k], omega, MAX_RATE_ITERATIONS)?;
             rates[k] = rate;
             self.radial[k] = loads.radial;
             let v = pad_values(s, y, &rate);
-            write_pad_rows(s, &params, &v, loads.moment, loads.radial, loads.loaded, dy);
+            let fp = params.pivot_force(k, v[2]).0;
+            write_pad_rows(s, params, &v, loads.moment, loads.radial, fp, loads.loaded, dy);
             out.fx += loads.fx;
             out.fy += loads.fy;
             out.min_film = out.min_film.min(loads.min_film);
@@ -92,7 +93,7 @@ impl NonlinearBearing {
                 tilt_rate: s.tilt_rate.map_or(0.0, |i| y[i]),
                 pivot_rate: s.pivot_rate.map_or(0.0, |i| y[i]),
             };
-            let (rate, _) = solve_condensed(film, &condensed, &self.params, j, y, warm, omega, MAX_RATE_ITERATIONS)?;
+            let (rate, _) = solve_condensed(film, &condensed, &self.params, k, j, y, warm, omega, MAX_RATE_ITERATIONS)?;
             solves += 1;
             if let (true, Some(i)) = (s.tilt_algebraic, s.tilt_rate) {
                 y[i] = rate.tilt_rate;
@@ -121,7 +122,8 @@ impl NonlinearBearing {
             let c = if loads.loaded { Some(film.coefficients()) } else { None };
             let zero = nalgebra::Matrix4::zeros();
             let (kk, bb) = c.as_ref().map_or((&zero, &zero), |c| (&c.stiffness, &c.damping));
-            add_pad_jacobian(layout, k, s, &self.params, kk, bb, loads.loaded, &mut add);
+            let kp = self.params.pivot_force(k, v[2]).1;
+            add_pad_jacobian(layout, k, s, &self.params, kk, bb, kp, loads.loaded, &mut add);
         }
         Ok(())
     }
@@ -153,6 +155,7 @@ fn solve_condensed(
     film: &mut PadFilm,
     s: &crate::dynamics::layout::PadSlots,
     params: &PadParams,
+    pad: usize,
     j: &Journal,
     y: &[f64],
     warm: PadRates,
@@ -168,12 +171,13 @@ fn solve_condensed(
     if !(massless_tilt || massless_pivot) {
         return Ok((PadRates::default(), solve_at(film, &PadRates::default())?));
     }
-    let kp = params.kpiv.unwrap_or(0.0);
-    let residual = |film: &PadFilm, l: &PadLoads, rate: &PadRates| {
-        let v = pad_values(s, y, rate);
+    // The pivot deflection is a state: its force is fixed while the rates are solved.
+    let fp = params.pivot_force(pad, pad_values(s, y, &PadRates::default())[2]).0;
+    let residual = |film: &PadFilm, l: &PadLoads, _rate: &PadRates| {
         let r_tilt = if massless_tilt { l.moment } else { 0.0 };
-        let r_piv = if massless_pivot { l.radial - kp * v[2] } else { 0.0 };
-        let scale = l.fx.hypot(l.fy).max(film.negligible_load(omega));
+        let r_piv = if massless_pivot { l.radial - fp } else { 0.0 };
+        // A floor of 1e-6 of the film's force scale: a nearly unloaded pad's residual is round-off.
+        let scale = l.fx.hypot(l.fy).max(1e3 * film.negligible_load(omega));
         let converged = r_tilt.abs() <= 1e-10 * scale * film.pivot_radius() && r_piv.abs() <= 1e-10 * scale;
         (r_tilt, r_piv, converged)
     };
@@ -306,14 +310,14 @@ mod tests {
         let slots = PadSlots { tilt: Some(0), ..Default::default() };
         let y = [1.03e-3];
         let j = Journal { x: 65e-6, y: 1e-6, vx: 2e-3, vy: -1e-3 };
-        let (a, la) = solve_condensed(&mut film, &slots, &params, &j, &y, PadRates::default(), omega, 12).unwrap();
+        let (a, la) = solve_condensed(&mut film, &slots, &params, 0, &j, &y, PadRates::default(), omega, 12).unwrap();
         assert!(la.loaded && la.moment.abs() < 1e-9 * la.fx.hypot(la.fy));
         for warm in [0.05, -0.05, 1e-6] {
             let w = PadRates { tilt_rate: warm, pivot_rate: 0.0 };
-            let (r, _) = solve_condensed(&mut film, &slots, &params, &j, &y, w, omega, 12).unwrap();
+            let (r, _) = solve_condensed(&mut film, &slots, &params, 0, &j, &y, w, omega, 12).unwrap();
             assert!((r.tilt_rate - a.tilt_rate).abs() <= 1e-9 * a.tilt_rate.abs(), "{r:?} vs {a:?}");
         }
-        let e = solve_condensed(&mut film, &slots, &params, &j, &y, PadRates::default(), omega, 0).unwrap_err();
+        let e = solve_condensed(&mut film, &slots, &params, 0, &j, &y, PadRates::default(), omega, 0).unwrap_err();
         assert!(matches!(e, SolveError::NoConvergence { .. }) && e.to_string().contains("massless rate"), "{e}");
     }
 }

@@ -33,6 +33,8 @@ pub(crate) struct PadPoint {
     /// The pad carries load (its film is not cavitated everywhere).
     pub loaded: bool,
     pub max_pressure: f64,
+    /// Flows and power at the equilibrium.
+    pub flow: crate::film::PadFlow,
 }
 
 /// The equilibrium and matrices at one speed.
@@ -63,8 +65,9 @@ impl SpeedPoint {
                     loads: Vector4::new(p.loads.fx, p.loads.fy, p.loads.moment, p.loads.radial),
                     stiffness: p.coefficients.stiffness,
                     damping: p.coefficients.damping,
-                    loaded: !p.unloaded,
+                    loaded: p.dynamic(),
                     max_pressure: p.loads.max_pressure,
+                    flow: p.flow,
                 })
                 .collect(),
             sync_stiffness: c.stiffness,
@@ -91,6 +94,7 @@ impl SpeedPoint {
                     damping: p.damping + (q.damping - p.damping) * w,
                     loaded: p.loaded || q.loaded,
                     max_pressure: mix(p.max_pressure, q.max_pressure),
+                    flow: crate::film::PadFlow::blend(&p.flow, &q.flow, w),
                 })
                 .collect(),
             sync_stiffness: a.sync_stiffness + (b.sync_stiffness - a.sync_stiffness) * w,
