@@ -5,40 +5,125 @@
 //! speed. Each case is computed with the nonlinear model (Reynolds solved at every step), the KC
 //! model (pad DOFs kept) and the synchronous 8-coefficient model:
 //!
-//! (a) forced response to a small harmonic force on the journal at the first mode (subsynchronous)
-//!     and at 2 Ω (supersynchronous): steady disk amplitude;
+//! (a) forced response to a small force on the journal rotating with the whirl at the first mode
+//!     (subsynchronous; the orbits are two-dimensional), and to an x force at 2 Ω
+//!     (supersynchronous): steady disk orbit;
 //! (b) stability near threshold: the cross-coupling Q between the KC and synchronous thresholds,
 //!     a small kick, and the growth or decay of the whirl.
 //!
 //! Run: `cargo run --release --example demonstration [OUTPUT_DIR]` (default `demonstration/`).
-//! With the `rerun` feature, `-- --rerun spawn|connect[=URL]|save=FILE.rrd` also streams the
-//! subsynchronous case and the near-threshold case, the three models side by side (one recording
-//! per case; `save=demo.rrd` writes `demo-subsynchronous.rrd` and `demo-threshold.rrd`):
+//! With the `rerun` feature, `-- --rerun spawn|connect[=URL]|save=FILE.rrd` also records the
+//! subsynchronous case and the near-threshold case, the three models side by side with the
+//! Campbell diagram, the log decrement against cross-coupling and a summary
+//! ([`tiltpad::rerun::comparison`]; one recording per case: `save=demo.rrd` writes
+//! `demo-subsynchronous.rrd` and `demo-threshold.rrd`):
 //! `cargo run --release --features rerun --example demonstration -- --rerun save=demo.rrd`.
 
+use nalgebra::Complex;
 use plotters::prelude::*;
 use std::f64::consts::PI;
 use tiltpad::BearingModel;
-use tiltpad::dynamics::linear::{frequency_response, modes, threshold};
-use tiltpad::dynamics::{HarmonicForce, Inputs, ModelKind, Settings, Simulation, SpeedProfile};
+use tiltpad::dynamics::linear::{Mode, frequency_response, modes, threshold};
+use tiltpad::dynamics::{HarmonicForce, Inputs, ModelKind, Rotor, Settings, Simulation, SpeedProfile};
 use tiltpad::equilibrium::equilibrium;
+use tiltpad::palette::{model_colour, model_name};
+use tiltpad::{Bearing, OperatingPoint};
 
-const MODELS: [(ModelKind, &str, RGBColor); 3] = [
-    (ModelKind::Nonlinear, "nonlinear", RGBColor(0, 0, 0)),
-    (ModelKind::Kc, "KC (pad DOFs)", RGBColor(31, 119, 180)),
-    (ModelKind::Synchronous, "synchronous", RGBColor(214, 39, 40)),
-];
+const MODELS: [ModelKind; 3] = [ModelKind::Nonlinear, ModelKind::Kc, ModelKind::Synchronous];
 
-/// A Rerun recording per case, when asked for.
+fn rgb(kind: ModelKind) -> RGBColor {
+    let c = model_colour(kind);
+    RGBColor(c[0], c[1], c[2])
+}
+
+/// The states of each model's run of one case, kept when they are to be recorded.
+struct Recorder {
+    runs: Option<Vec<Vec<tiltpad::dynamics::Outputs>>>,
+}
+
+impl Recorder {
+    fn new(keep: bool) -> Self {
+        Recorder { runs: keep.then(|| vec![Vec::new(); MODELS.len()]) }
+    }
+    fn record(&mut self, run: usize, sim: &Simulation) {
+        if let Some(r) = self.runs.as_mut() {
+            r[run].push(sim.outputs());
+        }
+    }
+}
+
+/// The linear analyses both recordings show: the Campbell diagram (the two lowest damped
+/// frequencies against speed) and the least stable mode's log decrement against cross-coupling.
+struct Linear {
+    campbell: Vec<(ModelKind, [Vec<[f64; 2]>; 2])>,
+    log_decrement: Vec<(ModelKind, Vec<[f64; 2]>)>,
+    speeds: Vec<f64>,
+}
+
+fn linear_analyses(
+    bearing: &Bearing,
+    rotor: &Rotor,
+    op: &OperatingPoint,
+    q_max: f64,
+) -> Result<Linear, Box<dyn std::error::Error>> {
+    let mut model = BearingModel::new(bearing.clone());
+    let speeds: Vec<f64> = (2..=24).map(|k| 500.0 * k as f64).collect();
+    let mut campbell: Vec<(ModelKind, [Vec<[f64; 2]>; 2])> =
+        [ModelKind::Kc, ModelKind::Synchronous].into_iter().map(|k| (k, [Vec::new(), Vec::new()])).collect();
+    for &rpm in &speeds {
+        let o = OperatingPoint::new(rpm, op.load)?;
+        let eq = equilibrium(&mut model, &o)?;
+        for (kind, lines) in campbell.iter_mut() {
+            let mut f: Vec<f64> = modes(&model, &eq, rotor, *kind, 0.0)
+                .into_iter()
+                // The rotor's modes: heavily damped journal-on-film modes (log dec ≈ 9 at low
+                // speed in the KC model) are left out, as Campbell diagrams do.
+                .filter(|m| m.frequency > 0.0 && m.log_decrement < 2.0)
+                .map(|m| m.frequency / (2.0 * PI))
+                .collect();
+            f.sort_by(f64::total_cmp);
+            for (line, v) in lines.iter_mut().zip(f) {
+                line.push([rpm, v]);
+            }
+        }
+    }
+    let eq = equilibrium(&mut model, op)?;
+    let log_decrement = [ModelKind::Kc, ModelKind::Synchronous]
+        .into_iter()
+        .map(|kind| {
+            let pts = (0..=32)
+                .map(|k| {
+                    let q = q_max * k as f64 / 32.0;
+                    let least = modes(&model, &eq, rotor, kind, q)
+                        .into_iter()
+                        .filter(|m| m.frequency > 0.0)
+                        .map(|m| m.log_decrement)
+                        .fold(f64::INFINITY, f64::min);
+                    [q * 1e-3, least]
+                })
+                .collect();
+            (kind, pts)
+        })
+        .collect();
+    Ok(Linear { campbell, log_decrement, speeds })
+}
+
 #[cfg(feature = "rerun")]
-fn streamer(
+fn write_comparison(
     target: &Option<tiltpad::rerun::Target>,
     case: &str,
-    bearing: &tiltpad::geometry::Bearing,
+    title: &str,
+    bearing: &Bearing,
     eq: &tiltpad::equilibrium::Equilibrium,
-) -> Result<Option<tiltpad::rerun::Streamer>, String> {
-    use tiltpad::rerun::{Streamer, Target};
-    let Some(t) = target else { return Ok(None) };
+    disk: [f64; 2],
+    scales: tiltpad::rerun::comparison::Scales,
+    linear: &Linear,
+    recorder: Recorder,
+    summary: &str,
+) -> Result<(), String> {
+    use tiltpad::rerun::Target;
+    use tiltpad::rerun::comparison::{Comparison, Plot, Run};
+    let (Some(t), Some(states)) = (target, recorder.runs) else { return Ok(()) };
     let t = match t {
         Target::Save(p) => {
             let stem = p.to_string_lossy().trim_end_matches(".rrd").to_string();
@@ -46,15 +131,56 @@ fn streamer(
         }
         other => other.clone(),
     };
-    let warn = 3.0 * 0.02 * bearing.clearance;
-    Streamer::new(&t, bearing, [eq.x, eq.y], &["nonlinear", "kc", "synchronous"], 2, warn).map(Some)
+    let mut series = Vec::new();
+    for (kind, lines) in &linear.campbell {
+        for (k, line) in lines.iter().enumerate() {
+            let name = if k == 0 { model_name(*kind).to_string() } else { format!("_{}", model_name(*kind)) };
+            series.push((name, model_colour(*kind), line.clone()));
+        }
+    }
+    let (lo, hi) = (linear.speeds[0], linear.speeds[linear.speeds.len() - 1]);
+    series.push(("1×".into(), [160, 160, 160], vec![[lo, lo / 60.0], [hi, hi / 60.0]]));
+    let campbell = Plot {
+        title: "Campbell diagram".into(),
+        x_label: "speed [rpm]".into(),
+        y_label: "damped frequency [Hz]".into(),
+        series,
+    };
+    let series = linear
+        .log_decrement
+        .iter()
+        .map(|(kind, pts)| (model_name(*kind).to_string(), model_colour(*kind), pts.clone()))
+        .collect();
+    let decrement = Plot {
+        title: "log decrement".into(),
+        x_label: "cross-coupling Q [kN/m]".into(),
+        y_label: "least log decrement".into(),
+        series,
+    };
+    let runs: Vec<(Run, Vec<tiltpad::dynamics::Outputs>)> = MODELS.into_iter().map(Run::of).zip(states).collect();
+    Comparison::write(
+        &t,
+        title,
+        bearing,
+        eq,
+        Some(disk),
+        scales,
+        &runs,
+        &[("campbell", campbell), ("log_decrement", decrement)],
+        summary,
+    )
 }
 
-#[cfg(feature = "rerun")]
-fn log_state(s: &mut Option<tiltpad::rerun::Streamer>, run: usize, sim: &Simulation) {
-    if let Some(s) = s.as_mut() {
-        s.record(run, sim);
-    }
+/// Constant speed and static load, no other force.
+fn steady(omega: f64, load: [f64; 2]) -> Inputs {
+    Inputs { speed: SpeedProfile::Constant(omega), static_load: load, external: [0.0, 0.0], harmonics: vec![] }
+}
+
+/// Forward and backward whirl radii of an orbit x = Re(X e^{iωt}), y = Re(Y e^{iωt}):
+/// x + i y = ((X + iY)/2) e^{iωt} + (conj(X − iY)/2) e^{−iωt}; the major semi-axis is their sum.
+fn whirl_radii(x: Complex<f64>, y: Complex<f64>) -> (f64, f64) {
+    let i = Complex::new(0.0, 1.0);
+    ((x + i * y).norm() / 2.0, (x - i * y).norm() / 2.0)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -84,145 +210,276 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let rotor = cfg.rotor.expect("the example has a rotor").validate()?;
     let op = cfg.operating_point()?.expect("the example has an operating point");
     let omega = op.omega;
+    let rpm = tiltpad::geometry::rad_s_to_rpm(omega);
     let mut model = BearingModel::new(bearing.clone());
     let eq = equilibrium(&mut model, &op)?;
 
-    println!("{}\n{:.0} rpm, load {:.0} N\n", bearing.name, tiltpad::geometry::rad_s_to_rpm(omega), op.load[0]);
+    println!("{}\n{rpm:.0} rpm, load {:.0} N\n", bearing.name, op.load[0]);
     let q_kc = threshold(&model, &eq, &rotor, ModelKind::Kc).unwrap();
     let q_sync = threshold(&model, &eq, &rotor, ModelKind::Synchronous).unwrap();
     // The x-direction first mode: of the two first (x and y) modes, the one an x force excites most.
     let x_mode = |kind| {
         let ms = modes(&model, &eq, &rotor, kind, 0.0);
-        let force = [nalgebra::Complex::new(1.0, 0.0), nalgebra::Complex::new(0.0, 0.0)];
+        let force = [Complex::new(1.0, 0.0), Complex::new(0.0, 0.0)];
         ms.into_iter()
             .filter(|m| m.frequency > 0.0)
             .take(2)
             .max_by(|a, b| {
-                let r = |m: &tiltpad::dynamics::linear::Mode| {
-                    frequency_response(&model, &eq, &rotor, kind, m.frequency, force)[0].norm()
-                };
+                let r = |m: &Mode| frequency_response(&model, &eq, &rotor, kind, m.frequency, force)[0].norm();
                 r(a).total_cmp(&r(b))
             })
             .unwrap()
     };
     let (m_kc, m_sync) = (x_mode(ModelKind::Kc), x_mode(ModelKind::Synchronous));
+    let dec_change = 100.0 * (m_sync.log_decrement / m_kc.log_decrement - 1.0);
+    let q_change = 100.0 * (q_sync / q_kc - 1.0);
     println!(
-        "first x mode: KC {:.2} Hz, log dec {:.4} | synchronous {:.2} Hz, log dec {:.4} ({:+.0} %)",
+        "first x mode: KC {:.2} Hz, log dec {:.4} | synchronous {:.2} Hz, log dec {:.4} ({dec_change:+.0} %)",
         m_kc.frequency / (2.0 * PI),
         m_kc.log_decrement,
         m_sync.frequency / (2.0 * PI),
         m_sync.log_decrement,
-        100.0 * (m_sync.log_decrement / m_kc.log_decrement - 1.0)
     );
     println!(
-        "threshold Q:  KC {q_kc:.4e} N/m | synchronous {q_sync:.4e} N/m ({:+.0} %: the synchronous model overstates the margin)\n",
-        100.0 * (q_sync / q_kc - 1.0)
+        "threshold Q:  KC {q_kc:.4e} N/m | synchronous {q_sync:.4e} N/m ({q_change:+.0} %: the synchronous model overstates the margin)"
+    );
+    let linear = linear_analyses(&bearing, &rotor, &op, 1.6 * q_sync)?;
+    let mut campbell = Vec::new();
+    for (kind, lines) in &linear.campbell {
+        for (k, line) in lines.iter().enumerate() {
+            campbell.push((if k == 0 { model_name(*kind) } else { "" }, rgb(*kind), line.clone()));
+        }
+    }
+    let (lo, hi) = (linear.speeds[0], linear.speeds[linear.speeds.len() - 1]);
+    campbell.push(("1×", RGBColor(140, 140, 140), vec![[lo, lo / 60.0], [hi, hi / 60.0]]));
+    plot_xy(
+        &out_dir.join("campbell.svg"),
+        "Campbell diagram (Q = 0)",
+        "speed [rpm]",
+        "damped natural frequency [Hz]",
+        &campbell,
+    )?;
+    let decrements: Vec<_> =
+        linear.log_decrement.iter().map(|(kind, pts)| (model_name(*kind), rgb(*kind), pts.clone())).collect();
+    plot_xy(
+        &out_dir.join("log_decrement.svg"),
+        &format!("least log decrement at {rpm:.0} rpm"),
+        "cross-coupling Q [kN/m]",
+        "log decrement",
+        &decrements,
+    )?;
+    let disk_eq = {
+        let sim = Simulation::new(bearing.clone(), rotor, ModelKind::Kc, steady(omega, op.load), Settings::default())?;
+        let d = sim.state().disk.expect("a Jeffcott rotor");
+        [d[0], d[1]]
+    };
+    let mut summary = format!(
+        "# What synchronous coefficients miss\n\n\
+         **Case**: {}; {rpm:.0} rpm, {:.2} kN static load; Jeffcott rotor, disk {:.0} kg, first mode at {:.2} Ω. \
+         Three bearing models on the same rotor: **nonlinear** (Reynolds solved at every step), \
+         **KC** (pad degrees of freedom kept), **synchronous** (8 coefficients at ω = Ω). Displacements, \
+         pad tilts and the film are shown about their static values.\n\n\
+         | | KC | synchronous | difference |\n|---|---|---|---|\n\
+         | first x mode | {:.2} Hz | {:.2} Hz | |\n\
+         | its log decrement | {:.4} | {:.4} | {dec_change:+.0} % |\n\
+         | threshold cross-coupling Q | {:.3e} N/m | {:.3e} N/m | {q_change:+.0} % |\n\n",
+        bearing.name,
+        op.load[0] * 1e-3,
+        match rotor.kind {
+            tiltpad::dynamics::RotorKind::Jeffcott { disk_mass, .. } => disk_mass,
+            tiltpad::dynamics::RotorKind::Rigid { mass } => mass,
+        },
+        m_kc.frequency / omega,
+        m_kc.frequency / (2.0 * PI),
+        m_sync.frequency / (2.0 * PI),
+        m_kc.log_decrement,
+        m_sync.log_decrement,
+        q_kc,
+        q_sync,
     );
 
-    // (a) forced response.
+    // (a) forced response: a force rotating with the whirl at the first mode (the orbit is
+    // two-dimensional), and an x force at 2 Ω.
     let f_mode = m_kc.frequency / (2.0 * PI);
-    for (label, f, file) in [
-        ("subsynchronous, at the first x mode", f_mode, "forced_subsynchronous.svg"),
-        ("supersynchronous, 2 Ω", 2.0 * omega / (2.0 * PI), "forced_supersynchronous.svg"),
+    let amplitude = 500.0;
+    let mut case_text = String::new();
+    for (label, f, rotating, file) in [
+        ("subsynchronous, rotating at the first mode", f_mode, true, "forced_subsynchronous.svg"),
+        ("supersynchronous, x at 2 Ω", 2.0 * omega / (2.0 * PI), false, "forced_supersynchronous.svg"),
     ] {
-        let amplitude = 500.0;
+        let mut harmonics = vec![HarmonicForce { axis: 0, amplitude, frequency: f, phase: 0.0 }];
+        if rotating {
+            // y = cos(2π f t − 90°): the force turns from +X to +Y, with the rotation.
+            harmonics.push(HarmonicForce { axis: 1, amplitude, frequency: f, phase: -PI / 2.0 });
+        }
+        let force = [Complex::new(amplitude, 0.0), Complex::new(0.0, if rotating { -amplitude } else { 0.0 })];
+        let journal = frequency_response(&model, &eq, &rotor, ModelKind::Kc, 2.0 * PI * f, force);
+        let settle = if f < omega / (2.0 * PI) { 4.0 } else { 0.3 };
+        let total = settle + 8.0 / f;
+        let mut recorder = Recorder::new(rotating && rerun_arg.is_some());
         let mut traces = Vec::new();
-        let mut amps = Vec::new();
-        #[cfg(feature = "rerun")]
-        let mut stream = if file == "forced_subsynchronous.svg" {
-            streamer(&target, "subsynchronous", &bearing, &eq)?
-        } else {
-            None
-        };
-        for (run, (kind, name, colour)) in MODELS.into_iter().enumerate() {
-            let h = HarmonicForce { axis: 0, amplitude, frequency: f, phase: 0.0 };
-            let inputs = Inputs {
-                speed: SpeedProfile::Constant(omega),
-                static_load: op.load,
-                external: [0.0, 0.0],
-                harmonics: vec![h],
-            };
+        let mut orbits = Vec::new();
+        for (run, kind) in MODELS.into_iter().enumerate() {
+            let inputs = Inputs { harmonics: harmonics.clone(), ..steady(omega, op.load) };
             let mut sim = Simulation::new(bearing.clone(), rotor, kind, inputs, Settings::default())?;
-            let x0 = sim.state().disk.unwrap()[0];
             let dt = 1.0 / (f * 32.0);
-            let settle = if f < omega / (2.0 * PI) { 4.0 } else { 0.3 };
-            let total = settle + 8.0 / f;
             let mut trace = Vec::new();
-            let (mut c, mut s, mut n) = (0.0, 0.0, 0);
+            let (mut cx, mut cy, mut n) = (Complex::new(0.0, 0.0), Complex::new(0.0, 0.0), 0);
             while sim.state().time < total {
                 sim.step(dt)?;
-                #[cfg(feature = "rerun")]
-                log_state(&mut stream, run, &sim);
-                let _ = run;
+                recorder.record(run, &sim);
                 let t = sim.state().time;
-                let x = sim.state().disk.unwrap()[0] - x0;
+                let d = sim.state().disk.unwrap();
+                let (x, y) = (d[0] - disk_eq[0], d[1] - disk_eq[1]);
                 trace.push((t, x * 1e6));
                 if t > settle {
-                    c += x * (2.0 * PI * f * t).cos();
-                    s += x * (2.0 * PI * f * t).sin();
+                    let e = Complex::from_polar(1.0, -2.0 * PI * f * t);
+                    cx += x * e;
+                    cy += y * e;
                     n += 1;
                 }
             }
-            let amp = 2.0 * (c * c + s * s).sqrt() / n as f64;
-            amps.push(amp);
-            traces.push((name, colour, trace));
-            eprintln!("  ({label}) {name}: {} evaluations", sim.evaluations);
+            let (cx, cy) = (cx * (2.0 / n as f64), cy * (2.0 / n as f64));
+            let (fw, bw) = whirl_radii(cx, cy);
+            orbits.push((fw + bw, (fw - bw).abs(), fw > bw));
+            traces.push((model_name(kind), rgb(kind), trace));
+            eprintln!("  ({label}) {}: {} evaluations", model_name(kind), sim.evaluations);
         }
-        println!("(a) {label} ({f:.1} Hz, {amplitude} N on the journal): steady disk amplitude");
-        for ((_, name, _), a) in MODELS.iter().zip(&amps) {
-            println!("      {name:>14}: {:.3} µm ({:+.1} % vs nonlinear)", a * 1e6, 100.0 * (a / amps[0] - 1.0));
+        println!("(a) {label} ({f:.1} Hz, {amplitude} N on the journal): steady disk orbit, semi-axes");
+        let mut rows = String::new();
+        for (kind, (major, minor, forward)) in MODELS.into_iter().zip(&orbits) {
+            let change = 100.0 * (major / orbits[0].0 - 1.0);
+            println!(
+                "      {:>12}: {:.3} × {:.3} µm ({change:+.1} % vs nonlinear){}",
+                model_name(kind),
+                major * 1e6,
+                minor * 1e6,
+                if rotating { if *forward { ", forward whirl" } else { ", backward whirl" } } else { "" }
+            );
+            rows.push_str(&format!(
+                "| {} | {:.1} µm × {:.1} µm | {change:+.1} % |\n",
+                model_name(kind),
+                major * 1e6,
+                minor * 1e6
+            ));
+        }
+        if rotating {
+            case_text = format!(
+                "## This recording: forced response at the first mode\n\n{amplitude} N on the journal, rotating \
+                 forward at {f:.1} Hz ({:.2} Ω). Steady disk orbit (semi-axes):\n\n| model | orbit | vs nonlinear |\n|---|---|---|\n{rows}\n\
+                 The synchronous model evaluates the bearing at the running speed, not at the whirl: \
+                 its damping at {:.2} Ω is wrong, and so is the resonant orbit.\n",
+                f / (omega / (2.0 * PI)),
+                f / (omega / (2.0 * PI)),
+            );
         }
         plot(&out_dir.join(file), &format!("disk x, force at {f:.1} Hz ({label})"), &traces)?;
         #[cfg(feature = "rerun")]
-        if let Some(s) = stream.as_ref() {
-            s.finish();
+        {
+            let scales = tiltpad::rerun::comparison::Scales {
+                journal_excursion: journal[0].norm().max(journal[1].norm()),
+                period: 1.0 / f,
+                trail: 64,
+            };
+            let title = "subsynchronous forced response";
+            let text = format!("{summary}{case_text}");
+            write_comparison(
+                &target,
+                "subsynchronous",
+                title,
+                &bearing,
+                &eq,
+                disk_eq,
+                scales,
+                &linear,
+                recorder,
+                &text,
+            )?;
         }
+        #[cfg(not(feature = "rerun"))]
+        let _ = (journal, recorder);
     }
 
     // (b) stability near threshold.
     let q = 0.5 * (q_kc + q_sync);
     println!("\n(b) cross-coupling Q = {q:.4e} N/m, between the two thresholds; disk kicked by 5 µm");
+    let f_whirl = m_kc.frequency / (2.0 * PI);
+    let mut recorder = Recorder::new(rerun_arg.is_some());
     let mut traces = Vec::new();
-    #[cfg(feature = "rerun")]
-    let mut stream = streamer(&target, "threshold", &bearing, &eq)?;
-    for (run, (kind, name, colour)) in MODELS.into_iter().enumerate() {
+    let mut rows = String::new();
+    for (run, kind) in MODELS.into_iter().enumerate() {
         let mut r = rotor;
         r.cross_coupling = q;
-        let inputs = Inputs {
-            speed: SpeedProfile::Constant(omega),
-            static_load: op.load,
-            external: [0.0, 0.0],
-            harmonics: vec![],
-        };
-        let mut sim = Simulation::new(bearing.clone(), r, kind, inputs, Settings::default())?;
+        let mut sim = Simulation::new(bearing.clone(), r, kind, steady(omega, op.load), Settings::default())?;
         let mut st = sim.state().clone();
-        let x0 = st.disk.unwrap()[0];
         st.disk.as_mut().unwrap()[0] += 5e-6;
         sim.set_state(st)?;
-        let dt = 1.0 / (f_mode * 32.0);
+        let dt = 1.0 / (f_whirl * 32.0);
         let mut trace = Vec::new();
         while sim.state().time < 3.0 {
             sim.step(dt)?;
-            #[cfg(feature = "rerun")]
-            log_state(&mut stream, run, &sim);
-            let _ = run;
-            trace.push((sim.state().time, (sim.state().disk.unwrap()[0] - x0) * 1e6));
+            recorder.record(run, &sim);
+            let d = sim.state().disk.unwrap();
+            trace.push((sim.state().time, (d[0] - disk_eq[0]) * 1e6));
         }
         // Envelope: largest |x| in the first and last 0.3 s.
         let env = |a: f64, b: f64| trace.iter().filter(|p| p.0 >= a && p.0 < b).map(|p| p.1.abs()).fold(0.0, f64::max);
         let (start, end) = (env(0.1, 0.4), env(2.7, 3.0));
-        println!(
-            "      {name:>14}: whirl envelope {start:.3} µm → {end:.3} µm over 2.6 s: {}",
-            if end > start { "grows (unstable)" } else { "decays (stable)" }
-        );
-        traces.push((name, colour, trace));
+        let verdict = if end > start { "grows (unstable)" } else { "decays (stable)" };
+        println!("      {:>12}: whirl envelope {start:.3} µm → {end:.3} µm over 2.6 s: {verdict}", model_name(kind));
+        rows.push_str(&format!("| {} | {start:.2} µm | {end:.2} µm | {verdict} |\n", model_name(kind)));
+        traces.push((model_name(kind), rgb(kind), trace));
     }
     plot(&out_dir.join("stability_near_threshold.svg"), &format!("disk x after a kick, Q = {q:.3e} N/m"), &traces)?;
+    summary.push_str(&format!(
+        "## This recording: a kick at Q = {q:.3e} N/m\n\nBetween the two thresholds: stable by the synchronous \
+         model, unstable by the KC model. The disk is displaced by 5 µm and released.\n\n\
+         | model | envelope at 0.1–0.4 s | at 2.7–3.0 s | |\n|---|---|---|---|\n{rows}\n\
+         The synchronous model overstates the stability margin: it calls a whirl stable that grows.\n"
+    ));
     #[cfg(feature = "rerun")]
-    if let Some(s) = stream.as_ref() {
-        s.finish();
+    {
+        let journal = m_kc.journal[0].norm().max(m_kc.journal[1].norm());
+        let scales =
+            tiltpad::rerun::comparison::Scales { journal_excursion: 7e-6 * journal, period: 1.0 / f_whirl, trail: 320 };
+        let title = "stability near the threshold";
+        write_comparison(&target, "threshold", title, &bearing, &eq, disk_eq, scales, &linear, recorder, &summary)?;
     }
-    println!("\nplots written to {}/", out_dir.display());
+    std::fs::write(out_dir.join("summary.md"), format!("{summary}\n{case_text}"))?;
+    println!("\nplots and summary.md written to {}/", out_dir.display());
+    Ok(())
+}
+
+/// An x–y plot of named series (an empty name: no legend entry).
+fn plot_xy(
+    path: &std::path::Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[(&str, RGBColor, Vec<[f64; 2]>)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::new(path, (700, 450)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let pts = || series.iter().flat_map(|s| s.2.iter());
+    let (x0, x1) =
+        (pts().map(|p| p[0]).fold(f64::INFINITY, f64::min), pts().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max));
+    let (y0, y1) = (pts().map(|p| p[1]).fold(0.0, f64::min), pts().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x0..x1, y0..(y1 + 0.05 * (y1 - y0)))?;
+    chart.configure_mesh().x_desc(x_label).y_desc(y_label).draw()?;
+    for (name, colour, points) in series {
+        let c = *colour;
+        let s = chart.draw_series(LineSeries::new(points.iter().map(|p| (p[0], p[1])), c.stroke_width(2)))?;
+        if !name.is_empty() {
+            s.label(*name).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        }
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+    root.present()?;
     Ok(())
 }
 

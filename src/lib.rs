@@ -42,6 +42,7 @@ pub mod film;
 pub mod flow;
 pub mod geometry;
 pub mod model;
+pub mod palette;
 pub mod pivot;
 pub mod plausibility;
 pub mod reduction;

@@ -132,3 +132,44 @@ fn the_ros2_node_streams_to_rerun() {
     assert!(published >= 50, "{err}");
     println!("{}", read_back(&rrd, "-", published, "nonlinear"));
 }
+
+/// The demonstration's two recordings (`cargo run --features rerun --example demonstration --
+/// --rerun save=...`), checked as a person would look at them (`rerun_demo_check.py`): every
+/// model's orbit spans both axes, the summary is there, no flat series and none for a quantity a
+/// model does not compute, the Campbell and log-decrement plots present. The example is built
+/// here with this test's features.
+#[test]
+fn the_demonstration_recordings_show_what_the_models_disagree_on() {
+    let dir = common::scratch("rerun-demo");
+    let target = std::env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| format!("{}/target", env!("CARGO_MANIFEST_DIR")));
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let features = if cfg!(feature = "ros2") { "ros2,rerun" } else { "rerun" };
+    let out = Command::new(cargo)
+        .args(["build", "--quiet", "--release", "-p", "tiltpad", "--example", "demonstration", "--features", features])
+        .env("CARGO_TARGET_DIR", &target)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let run = Command::new(format!("{target}/release/examples/demonstration"))
+        .arg(&dir)
+        .arg("--rerun")
+        .arg(format!("save={}", dir.join("demo.rrd").display()))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{stdout}{}", String::from_utf8_lossy(&run.stderr));
+    assert!(stdout.contains("decays (stable)") && stdout.contains("grows (unstable)"), "{stdout}");
+    let files: Vec<String> = ["subsynchronous", "threshold"]
+        .iter()
+        .map(|c| dir.join(format!("demo-{c}.rrd")).display().to_string())
+        .collect();
+    let check = Command::new(python())
+        .arg(format!("{}/tests/python/rerun_demo_check.py", env!("CARGO_MANIFEST_DIR")))
+        .args(&files)
+        .output()
+        .unwrap();
+    let text = format!("{}{}", String::from_utf8_lossy(&check.stdout), String::from_utf8_lossy(&check.stderr));
+    assert!(check.status.success(), "{text}");
+    println!("{}", text.trim());
+}

@@ -18,6 +18,8 @@
 //! A blueprint lays these out: the bearing view and the event log on the left, the time series in
 //! a grid, the pressure fields in tabs.
 
+pub mod comparison;
+
 use std::collections::VecDeque;
 use std::path::PathBuf;
 
@@ -61,8 +63,19 @@ impl Target {
     }
 }
 
-/// Run colours: nonlinear, KC, synchronous, then more.
-const COLORS: [[u8; 3]; 5] = [[230, 60, 50], [40, 120, 230], [40, 170, 80], [200, 140, 20], [150, 70, 200]];
+/// Colours of runs that are not one of the three models.
+const COLORS: [[u8; 3]; 3] = [[200, 200, 200], [150, 70, 200], [240, 228, 66]];
+
+/// A run's colour: a model's own (see [`crate::palette`]), else by its place.
+fn run_colour(name: &str, k: usize) -> [u8; 3] {
+    use crate::dynamics::ModelKind;
+    match name {
+        "nonlinear" => crate::palette::model_colour(ModelKind::Nonlinear),
+        "kc" => crate::palette::model_colour(ModelKind::Kc),
+        "synchronous" => crate::palette::model_colour(ModelKind::Synchronous),
+        _ => COLORS[k % COLORS.len()],
+    }
+}
 
 /// Streams states of one or more runs of the same bearing.
 pub struct Streamer {
@@ -167,7 +180,7 @@ impl Streamer {
                 .with_labels(["static equilibrium"]),
         ))?;
         for (k, run) in self.runs.iter().enumerate() {
-            let c = COLORS[k % COLORS.len()];
+            let c = run_colour(run, k);
             let color = Color::from_rgb(c[0], c[1], c[2]);
             for q in ["journal_x", "journal_y", "speed", "force_x", "force_y", "min_film", "max_pressure", "disk_x"] {
                 e(self.rec.log_static(
@@ -269,7 +282,7 @@ impl Streamer {
                 rec.log(format!("timeseries/tilt/{name}/pad_{}", p + 1), &Scalars::single(pad.tilt.to_degrees() * 1e3));
         }
         // The bearing view.
-        let c = COLORS[run % COLORS.len()];
+        let c = run_colour(&name, run);
         let color = Color::from_rgb(c[0], c[1], c[2]);
         let m = self.magnification;
         let b = &self.bearing;
