@@ -53,33 +53,17 @@ struct ModelModes {
 }
 
 fn describe(m: &Mode) -> ModeOut {
-    let (is_disk, orbit) = m.dominant_orbit();
-    let angle = orbit.major_axis_angle.to_degrees();
-    let direction = if orbit.roundness() > 0.6 {
-        "xy"
-    } else if angle.abs() <= 30.0 {
-        "x"
-    } else if angle.abs() >= 60.0 {
-        "y"
-    } else {
-        "xy"
-    };
+    let l = m.labels();
     ModeOut {
         frequency_hz: m.frequency / (2.0 * std::f64::consts::PI),
         frequency_rpm: rad_s_to_rpm(m.frequency),
         log_decrement: m.log_decrement,
         eigenvalue: [m.eigenvalue.re, m.eigenvalue.im],
-        station: if is_disk { "disk" } else { "journal" },
-        whirl: if orbit.roundness() < 0.01 {
-            "none"
-        } else if orbit.is_forward() {
-            "forward"
-        } else {
-            "backward"
-        },
-        major_axis_deg: angle,
-        roundness: orbit.roundness(),
-        direction,
+        station: l.station,
+        whirl: l.whirl,
+        major_axis_deg: l.orbit.major_axis_angle.to_degrees(),
+        roundness: l.orbit.roundness(),
+        direction: l.direction,
     }
 }
 

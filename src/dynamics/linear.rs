@@ -82,6 +82,44 @@ impl Mode {
             _ => (false, Orbit::of(self.journal)),
         }
     }
+
+    /// The labels a rotordynamicist reads a mode by, from its dominant orbit: the station that
+    /// moves most, the whirl and the direction of the major axis (what `tiltpad modes` prints).
+    pub fn labels(&self) -> ModeLabels {
+        let (is_disk, orbit) = self.dominant_orbit();
+        let angle = orbit.major_axis_angle.to_degrees();
+        // Within 30° of an axis it is that axis; a nearly round orbit has no direction.
+        let direction = if orbit.roundness() > 0.6 {
+            "xy"
+        } else if angle.abs() <= 30.0 {
+            "x"
+        } else if angle.abs() >= 60.0 {
+            "y"
+        } else {
+            "xy"
+        };
+        let whirl = if orbit.roundness() < 0.01 {
+            "none"
+        } else if orbit.is_forward() {
+            "forward"
+        } else {
+            "backward"
+        };
+        ModeLabels { station: if is_disk { "disk" } else { "journal" }, whirl, direction, orbit }
+    }
+}
+
+/// A mode's labels (see [`Mode::labels`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModeLabels {
+    /// `journal` or `disk`.
+    pub station: &'static str,
+    /// `forward` (with the rotation), `backward`, or `none` (a straight-line orbit).
+    pub whirl: &'static str,
+    /// `x`, `y`, or `xy` (the major axis between them, or a nearly round orbit).
+    pub direction: &'static str,
+    /// The dominant station's orbit.
+    pub orbit: Orbit,
 }
 
 /// The linear model (KC, or synchronous for any other kind) at the equilibrium, as a system.
