@@ -15,7 +15,8 @@
 //! bearing, whose onset is a property of the gap, `Re = ρ Ω R C / μ > 41.2 √(R/C)` (Taylor 1923,
 //! the criterion DIN 31652 and ISO 7902 use), not of each point of the film. So the laminar and
 //! Ng–Pan–Elrod parts are blended with one intermittency γ per pad, from the pad's nominal
-//! Reynolds number `ρ Ω R Cp / μ` (μ at the pad's mean temperature with the thermal model):
+//! Reynolds number `ρ Ω R Cp / μ` (μ the mean of the pad's viscosity along its arc with the
+//! thermal model):
 //! `k = 12 + γ · 0.0136 Re_h^0.90`, and likewise k_z and c_f, at the local Re_h. γ rises from 0
 //! at the onset `Re_t` to 1 at `Re_u` as a C¹ smoothstep in ln Re. Defaults: the onset is
 //! Taylor's `Re_t = 41.2 √(R/Cp)` and full turbulence is reached at `Re_u = 1.6 Re_t`, the ratio

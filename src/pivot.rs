@@ -111,17 +111,23 @@ impl Contact {
                 (d, 2.0 * d / (3.0 * f))
             }
             Contact::Line { length, r_star, e_star, bodies } => {
-                let b = (4.0 * f * r_star / (PI * e_star * length)).sqrt();
+                // The formula holds while the contact is narrow against the depths it compresses
+                // (its slope vanishes near b ≈ d); beyond b = d_min / 2 the law continues with its
+                // slope there, so it stays monotone (and stiff) instead of turning over.
+                let d_min = bodies.iter().map(|b| b.2).fold(f64::INFINITY, f64::min);
+                let f_valid = PI * e_star * length * d_min * d_min / (16.0 * r_star);
+                let fe = f.min(f_valid);
+                let b = (4.0 * fe * r_star / (PI * e_star * length)).sqrt();
                 let (mut d, mut dd) = (0.0, 0.0);
                 for (e, nu, depth) in bodies {
                     let s = 2.0 * (1.0 - nu * nu) / (PI * e * length);
                     let tail = nu / (2.0 * (1.0 - nu));
                     let log = (2.0 * depth / b).ln();
-                    d += s * f * (log - tail);
+                    d += s * fe * (log - tail);
                     // b ∝ √F: d(ln(2d/b))/dF = −1/(2F).
                     dd += s * (log - tail - 0.5);
                 }
-                (d, dd)
+                (d + dd * (f - fe), dd)
             }
         }
     }
@@ -163,6 +169,10 @@ impl Pivot {
                     f = f.min(k * xi);
                 }
                 for _ in 0..60 {
+                    if !(f > f64::MIN_POSITIVE) {
+                        // ξ so small that F underflows: no load, no stiffness (δ ∝ F^(2/3)).
+                        return (0.0, 0.0);
+                    }
                     let (x, dx) = soft(f);
                     let step = (x - xi) / dx;
                     let next = (f - step).max(0.1 * f);

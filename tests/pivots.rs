@@ -2,8 +2,9 @@
 //! bearing's identities with a nonlinear pivot law (the zero-frequency stiffness is the slope of
 //! the static load curve; film and pivot combine as impedances in series at the pivot's tangent).
 //!
-//! The "independent" values are the research notes' exact elliptic-integral Hertz solution
-//! (a separate Python implementation, `check_hertz.py`, steel on steel E = 200 GPa, ν = 0.3),
+//! The independent values are the exact elliptic-integral Hertz solution
+//! (a separate Python implementation, `tests/python/hertz_reference.py`, mpmath, steel on steel
+//! E = 200 GPa, ν = 0.3),
 //! and Hamrock & Brewe's (1983) curve fits with their stated accuracy.
 
 mod common;
@@ -72,7 +73,7 @@ fn hamrock_brewe(f: f64, r_small: f64, r_large: f64) -> f64 {
 fn sphere_in_a_cylinder_is_the_exact_elliptical_hertz_contact() {
     let r = 12.7e-3;
     for (seat, f, delta_ref, hb_error) in [
-        // exact δ (research notes, B5) and Hamrock–Brewe's error against it (B2)
+        // exact δ (hertz_reference.py) and Hamrock–Brewe's error against it
         (13.0e-3, 500.0, 4.373e-6, 0.02),
         (13.0e-3, 5000.0, 20.30e-6, 0.02),
         (13.5e-3, 500.0, 5.483e-6, 0.002),
@@ -100,7 +101,7 @@ fn sphere_in_a_cylinder_is_the_exact_elliptical_hertz_contact() {
 
 #[test]
 fn rocker_back_line_contact_compresses_each_body_to_its_depth() {
-    // R = 30 mm rocker, 40 mm long, pad 15 mm and housing 25 mm deep (research notes, B5).
+    // R = 30 mm rocker, 40 mm long, pad 15 mm and housing 25 mm deep (hertz_reference.py).
     let bodies = [(E, NU, 15e-3), (E, NU, 25e-3)];
     for (seat, f, delta_ref, k_ref) in [
         (60e-3, 500.0, 0.421e-6, 1.30e9),
@@ -116,6 +117,25 @@ fn rocker_back_line_contact_compresses_each_body_to_its_depth() {
         assert!(common::rel(k, k_ref) < 5e-3, "k {k} vs {k_ref}");
         assert!(common::rel(k, fd_stiffness(&p, delta)) < 1e-7);
     }
+}
+
+/// A conformal rocker (30 mm in a 30.1 mm seat: R* ≈ 9 m) on a shallow pad (5 mm): at 10 kN the
+/// half-width b ≈ 5 mm reaches the depth, where the plane-strain formula's slope turns negative.
+/// Past b = d/2 the law continues with its slope there: still increasing, invertible, stiff.
+#[test]
+fn a_wide_line_contact_stays_monotone_past_its_formula() {
+    let p = hertz(Contact::rocker_back(30e-3, 30.1e-3, 40e-3, [(E, NU, 5e-3), (E, NU, 25e-3)]));
+    let mut last = 0.0;
+    for f in [1e2, 1e3, 3e3, 1e4, 3e4, 1e5] {
+        let xi = p.deflection(f);
+        assert!(xi > last, "δ({f}) = {xi} after {last}");
+        last = xi;
+        let (force, k) = p.force(xi);
+        assert!(common::rel(force, f) < 1e-10 && k > 0.0 && k.is_finite(), "F {f}: {force}, k {k}");
+    }
+    // A pivot deflection so small that its force underflows is no load, not NaN.
+    let ball = hertz(Contact::ball_in_socket(10e-3, 13e-3, e_star()));
+    assert_eq!(ball.force(1e-300), (0.0, 0.0));
 }
 
 #[test]

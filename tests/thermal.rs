@@ -187,8 +187,9 @@ fn bad_thermal_input_is_named() {
 /// tiltpad's film is adiabatic and bulk-averaged across its thickness: it neglects the heat
 /// conducted into pad and shaft, which at low speed is a large part of the heat (so it must
 /// over-predict there), and the cross-film profile, whose peak at the pad surface is what the
-/// thermocouples see (so at high speed, where convection dominates, it sits between Fillon's
-/// TEHD, which under-predicts the measurement by 3.6–5.8 K, and the measurement itself).
+/// thermocouples see (so at high speed, where convection dominates, it lands near Fillon's TEHD,
+/// which under-predicts the measurement by 3.6–5.8 K: 0.6 K above it at 3000 rpm, 2.6 K below
+/// it at 4000 rpm).
 #[test]
 fn fillon_1992_peak_pad_temperatures() {
     let cfg = common::example_config("fillon-1992-thd.json");

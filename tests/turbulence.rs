@@ -23,26 +23,47 @@ fn synchronous(rpm: f64, factor: Option<f64>) -> [f64; 5] {
     [c.stiffness[(0, 0)], c.stiffness[(1, 1)], c.damping[(0, 0)], c.damping[(1, 1)], eq.power_loss()]
 }
 
+/// The five-pad example's nominal Reynolds number ρ Ω R Cp / μ at `rpm` (4.1 cP, 860 kg/m³).
+fn nominal_reynolds(rpm: f64) -> f64 {
+    860.0 * rpm * std::f64::consts::PI / 30.0 * 0.0508 * 112e-6 / 0.0041
+}
+
 #[test]
 fn at_16000_rpm_thirty_per_cent_on_the_onset_moves_the_coefficients_by_a_few_per_cent() {
+    let taylor = 41.2 * (0.0508f64 / 112e-6).sqrt();
+    // At 16 000 rpm the whole film is past the band for any onset within ±30 %: Re ≈ 2000 is
+    // above 1.6 × 1.3 × Taylor's 877. The pad intermittency is 1 and the coefficients do not
+    // depend on the onset at all (Ng–Pan–Elrod exactly).
+    let re = nominal_reynolds(16000.0);
+    assert!(re > tiltpad::flow::TURBULENT_OVER_ONSET * 1.3 * taylor, "{re}");
     let base = synchronous(16000.0, Some(1.0));
-    let mut worst: f64 = 0.0;
     for f in [0.7, 1.3] {
-        let c = synchronous(16000.0, Some(f));
-        for (a, b) in c.iter().zip(&base) {
-            worst = worst.max((a / b - 1.0).abs());
-        }
+        assert_eq!(synchronous(16000.0, Some(f)), base, "onset × {f}");
     }
     let lam = synchronous(16000.0, None);
+    assert!((base[0] / lam[0] - 1.0).abs() > 0.1, "turbulence is there: {} vs laminar {}", base[0], lam[0]);
+    // Inside the band (9000 rpm: Re ≈ 1125, between the onset and 1.6 × it) ±30 % on the onset
+    // moves the pads' intermittency, and the coefficients move with it, but by less than the
+    // whole laminar-to-turbulent step and with no jump (continuity is the next test's).
+    let re = nominal_reynolds(9000.0);
+    assert!(re > taylor && re < tiltpad::flow::TURBULENT_OVER_ONSET * taylor, "{re}");
+    let (mid, lam, turb) = (synchronous(9000.0, Some(1.0)), synchronous(9000.0, None), synchronous(9000.0, Some(0.1)));
+    let mut worst: f64 = 0.0;
+    for f in [0.7, 1.3] {
+        let c = synchronous(9000.0, Some(f));
+        for k in 0..5 {
+            let change = (c[k] / mid[k] - 1.0).abs();
+            let span = (turb[k] / lam[k] - 1.0).abs();
+            assert!(change < span, "onset × {f}, entry {k}: {change} not below the laminar-turbulent span {span}");
+            worst = worst.max(change);
+        }
+    }
     println!(
-        "16 000 rpm: Kxx {:.1} MN/m (laminar {:.1}); largest change for Re_t ±30 %: {:.2} %",
+        "16 000 rpm: Kxx {:.1} MN/m (laminar {:.1}), independent of the onset ±30 %; 9000 rpm (Re {re:.0}, in the band): largest change {:.2} %",
         base[0] * 1e-6,
-        lam[0] * 1e-6,
+        synchronous(16000.0, None)[0] * 1e-6,
         100.0 * worst
     );
-    assert!(worst < 0.03, "{worst}");
-    // Turbulence is there: the film is not the laminar one.
-    assert!((base[0] / lam[0] - 1.0).abs() > 0.1);
 }
 
 #[test]

@@ -14,6 +14,7 @@ use super::{PadFilm, modal};
 pub(super) const MAX_NODES: usize = 48;
 
 /// Work storage of the capacitance method (allocated once per pad).
+#[derive(Clone)]
 pub(super) struct Capacitance {
     /// Node indices r = i·m + j − 1 of the cavitated set.
     pub nodes: Vec<usize>,

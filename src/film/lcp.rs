@@ -11,6 +11,7 @@
 //! The last factorisation is kept so that perturbation right-hand sides reuse it.
 
 /// Banded Cholesky factor of the reduced (free-node) Reynolds matrix.
+#[derive(Clone)]
 pub(crate) struct BandedCholesky {
     n: usize,
     m: usize,

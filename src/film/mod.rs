@@ -93,6 +93,7 @@ enum Path {
 }
 
 /// Trigonometric basis of the film thickness at a set of grid points.
+#[derive(Clone)]
 struct Basis {
     cos_t: Vec<f64>,
     sin_t: Vec<f64>,
@@ -125,6 +126,7 @@ impl Basis {
 }
 
 /// The Reynolds solver of one pad, with all its work storage.
+#[derive(Clone)]
 pub struct PadFilm {
     pad: PadGeometry,
     cavitation: Cavitation,
@@ -200,6 +202,7 @@ pub struct PadFilm {
 /// The response of the last solve's film to a unit rate of one pad DOF (tilt or pivot): the
 /// pressure (nodal and modal), the right-hand side and the loads. While the cavitated set holds
 /// the film is linear in the rates, so a shift of the rates is the sum of these.
+#[derive(Clone)]
 struct Squeeze {
     valid: bool,
     field: Vec<f64>,

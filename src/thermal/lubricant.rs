@@ -5,9 +5,10 @@
 //! ASTM D341 for petroleum oils and the one oil datasheets are drawn with: two kinematic
 //! viscosities (usually at 40 and 100 °C) fix it, and it holds across and beyond that range
 //! (the simple form is exact within the standard for ν ≥ 2 mm²/s; turbine oils stay above it at
-//! bearing temperatures). Vogel's law needs three points and an exponential law through 40 and
-//! 100 °C overstates the drop between them (ISO VG 32: 4.2 instead of 5.4 mm²/s at 100 °C), so
-//! Walther it is.
+//! bearing temperatures). Vogel's law needs three points. An exponential law fitted near 40 °C
+//! overstates the drop at bearing temperatures (ROSS's exponential VG 32 of its Fillon case,
+//! μ = 0.0277 exp(−0.0341 (T − 40)), gives 4.2 instead of 5.4 mm²/s at 100 °C), and one through
+//! 40 and 100 °C overstates the viscosity between them (ln ν is convex in T). So Walther it is.
 //!
 //! ISO VG grades are the midpoint viscosity at 40 °C (ISO 3448) with the 100 °C viscosity of a
 //! viscosity index of 100 (ASTM D2270 Table 1, L and H columns, interpolated): VG 32 5.36,

@@ -355,12 +355,15 @@ impl BearingDynamics {
             BearingDynamics::Nonlinear(b) => b
                 .model
                 .films
-                .iter_mut()
+                .iter()
                 .zip(&layout.pads)
                 .zip(rates)
                 .map(|((film, s), r)| {
-                    film.solve(&film_state(j, &pad_values(s, y, r)), omega)?;
-                    Ok(film.flow())
+                    // On a copy: the film keeps its warm start (the cavitated set of its last
+                    // evaluation), so reading flows never changes the run that follows.
+                    let mut scratch = film.clone();
+                    scratch.solve(&film_state(j, &pad_values(s, y, r)), omega)?;
+                    Ok(scratch.flow())
                 })
                 .collect(),
             BearingDynamics::Linear(b) => Ok(b.table.at(omega)?.0.pads.iter().map(|p| p.flow).collect()),

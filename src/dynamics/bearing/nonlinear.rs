@@ -176,8 +176,8 @@ fn solve_condensed(
     let residual = |film: &PadFilm, l: &PadLoads, _rate: &PadRates| {
         let r_tilt = if massless_tilt { l.moment } else { 0.0 };
         let r_piv = if massless_pivot { l.radial - fp } else { 0.0 };
-        // A floor of 1e-6 of the film's force scale: a nearly unloaded pad's residual is round-off.
-        let scale = l.fx.hypot(l.fy).max(1e3 * film.negligible_load(omega));
+        // Relative to the pad's force, with the film's negligible load as the floor of an unloaded pad.
+        let scale = l.fx.hypot(l.fy).max(film.negligible_load(omega));
         let converged = r_tilt.abs() <= 1e-10 * scale * film.pivot_radius() && r_piv.abs() <= 1e-10 * scale;
         (r_tilt, r_piv, converged)
     };
