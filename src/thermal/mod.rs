@@ -219,6 +219,7 @@ pub fn thermal_equilibrium(
     };
     let mut x = stack(&profiles);
     let mut accel = Anderson::new(ANDERSON_DEPTH);
+    let mut last_change = f64::INFINITY;
     for iteration in 0..MAX_ITERATIONS {
         unstack(&x, &mut profiles);
         // Viscosity along each pad from its profile, then the mechanical equilibrium.
@@ -243,6 +244,7 @@ pub fn thermal_equilibrium(
         }
         let g = stack(&next);
         let change = g.iter().zip(&x).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        last_change = change;
         let hottest = g.iter().cloned().fold(f64::MIN, f64::max);
         if !(hottest <= MAX_TEMPERATURE) {
             return Err(SolveError::NoConvergence {
@@ -278,8 +280,8 @@ pub fn thermal_equilibrium(
         }
     }
     Err(SolveError::NoConvergence {
-        what: "the thermal model's temperature field".into(),
+        what: "the thermal model's temperature field (largest change of the last pass, in K)".into(),
         iterations: MAX_ITERATIONS,
-        residual: f64::NAN,
+        residual: last_change,
     })
 }
