@@ -8,7 +8,6 @@ use pyo3::types::{PyBytes, PyDict};
 
 use tiltpad::InputError;
 use tiltpad::dynamics::{HarmonicForce, Inputs, Settings, SimError, SimState, Simulation, SpeedProfile};
-use tiltpad::equilibrium::BearingFlow;
 use tiltpad::geometry::rad_s_to_rpm;
 
 use crate::bearing::NativeBearing;
@@ -76,39 +75,14 @@ fn pair(field: &str, v: Option<Vec<f64>>) -> PyResult<Option<[f64; 2]>> {
     }
 }
 
-/// The columns of `tiltpad simulate`'s CSV, in its order.
+/// The columns of `tiltpad simulate`'s CSV, in its order (the core's record).
 fn columns(pads: usize, disk: bool) -> Vec<String> {
-    let mut h: Vec<String> = ["time", "speed_rpm", "x", "y", "vx", "vy", "fx", "fy"].map(String::from).to_vec();
-    h.extend((1..=pads).map(|k| format!("pad{k}_tilt")));
-    h.extend(["min_film", "angle"].map(String::from));
-    if disk {
-        h.extend(["disk_x", "disk_y", "disk_vx", "disk_vy"].map(String::from));
-    }
-    h.extend((1..=pads).map(|k| format!("pad{k}_tilt_rate")));
-    h.extend((1..=pads).map(|k| format!("pad{k}_pivot")));
-    h.extend(["max_pressure", "power_loss", "inlet_flow", "side_flow", "outlet_flow"].map(String::from));
-    h
+    tiltpad::dynamics::record::columns(pads, disk)
 }
 
 /// One row of those columns at the current state.
 fn row(sim: &mut Simulation, out: &mut Vec<f64>) -> Result<(), SimError> {
-    // The flows cost one film solve per pad (nonlinear model): once per row, as the CLI does.
-    let flows = sim.pad_flows()?;
-    let o = sim.outputs();
-    out.extend([o.time, rad_s_to_rpm(o.speed)]);
-    out.extend(o.journal);
-    out.extend(o.force);
-    out.extend(o.pads.iter().map(|p| p.tilt));
-    out.extend([o.min_film, sim.state().angle]);
-    if let Some(d) = o.disk {
-        out.extend(d);
-    }
-    out.extend(o.pads.iter().map(|p| p.tilt_rate));
-    out.extend(o.pads.iter().map(|p| p.pivot));
-    let total = BearingFlow::of(&flows);
-    let power: f64 = flows.iter().map(|f| f.power_loss).sum();
-    out.extend([o.max_pressure, power, total.inlet, total.side, total.outlet]);
-    Ok(())
+    tiltpad::dynamics::record::row(sim, out)
 }
 
 #[pymethods]

@@ -6,11 +6,8 @@ use std::path::PathBuf;
 use super::plot_time::{Sample, TimePlot};
 use super::rotor::{RotorArgs, setup};
 use super::{Failure, operating, print_warnings, svg_path};
-use crate::dynamics::{Inputs, ModelKind, Outputs, Settings, SimError, Simulation, SpeedProfile};
-use crate::equilibrium::BearingFlow;
+use crate::dynamics::{Inputs, ModelKind, Settings, SimError, Simulation, SpeedProfile, record};
 use crate::error::InputError;
-use crate::film::PadFlow;
-use crate::geometry::rad_s_to_rpm;
 use crate::plausibility;
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -97,63 +94,33 @@ pub struct Args {
     pub rerun_rate: f64,
 }
 
-/// The CSV columns for `pads` pads, with the disk columns of a Jeffcott rotor.
-pub fn csv_header(pads: usize, disk: bool) -> String {
-    let mut h = String::from("time,speed_rpm,x,y,vx,vy,fx,fy");
-    for k in 1..=pads {
-        h.push_str(&format!(",pad{k}_tilt"));
-    }
-    h.push_str(",min_film,angle");
-    if disk {
-        h.push_str(",disk_x,disk_y,disk_vx,disk_vy");
-    }
-    for k in 1..=pads {
-        h.push_str(&format!(",pad{k}_tilt_rate"));
-    }
-    for k in 1..=pads {
-        h.push_str(&format!(",pad{k}_pivot"));
-    }
-    h.push_str(",max_pressure,power_loss,inlet_flow,side_flow,outlet_flow");
-    h
-}
-
-fn csv_row(sim: &mut Simulation, out: &mut dyn Write) -> Result<(), Failure> {
-    // The flows cost one film solve per pad (nonlinear model): once per row.
-    let flows = sim.pad_flows().map_err(sim_failure)?;
-    let o = sim.outputs();
+/// One row of the record ([`crate::dynamics::record`]) as CSV.
+fn csv_row(
+    sim: &mut Simulation,
+    out: &mut dyn Write,
+    values: &mut Vec<f64>,
+    columns: &[String],
+) -> Result<(), Failure> {
+    values.clear();
+    record::row(sim, values).map_err(sim_failure)?;
     let io = |e: std::io::Error| Failure::Io(format!("writing CSV: {e}"));
-    write_row(&o, sim.state().angle, &flows, out).map_err(io)
+    write_row(columns, values, out).map_err(io)
 }
 
-fn write_row(o: &Outputs, angle: f64, flows: &[PadFlow], out: &mut dyn Write) -> std::io::Result<()> {
-    write!(
-        out,
-        "{:.9e},{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.6e},{:.6e}",
-        o.time,
-        rad_s_to_rpm(o.speed),
-        o.journal[0],
-        o.journal[1],
-        o.journal[2],
-        o.journal[3],
-        o.force[0],
-        o.force[1]
-    )?;
-    for p in &o.pads {
-        write!(out, ",{:.9e}", p.tilt)?;
+/// One CSV row: the speed in rpm to 6 decimals; forces, the film, pressure, power and flows to 7
+/// significant digits; positions, angles and rates to 10 (what the tests compare to).
+fn write_row(columns: &[String], values: &[f64], out: &mut dyn Write) -> std::io::Result<()> {
+    for (k, (name, v)) in columns.iter().zip(values).enumerate() {
+        let sep = if k == 0 { "" } else { "," };
+        match name.as_str() {
+            "speed_rpm" => write!(out, "{sep}{v:.6}")?,
+            "fx" | "fy" | "min_film" | "max_pressure" | "power_loss" | "inlet_flow" | "side_flow" | "outlet_flow" => {
+                write!(out, "{sep}{v:.6e}")?
+            }
+            _ => write!(out, "{sep}{v:.9e}")?,
+        }
     }
-    write!(out, ",{:.6e},{:.9e}", o.min_film, angle)?;
-    if let Some(d) = o.disk {
-        write!(out, ",{:.9e},{:.9e},{:.9e},{:.9e}", d[0], d[1], d[2], d[3])?;
-    }
-    for p in &o.pads {
-        write!(out, ",{:.9e}", p.tilt_rate)?;
-    }
-    for p in &o.pads {
-        write!(out, ",{:.9e}", p.pivot)?;
-    }
-    let total = BearingFlow::of(flows);
-    let power: f64 = flows.iter().map(|f| f.power_loss).sum();
-    writeln!(out, ",{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}", o.max_pressure, power, total.inlet, total.side, total.outlet)
+    writeln!(out)
 }
 
 pub fn run(a: &Args) -> Result<(), Failure> {
@@ -193,8 +160,10 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
     let io = |e: std::io::Error| Failure::Io(format!("writing CSV: {e}"));
-    writeln!(out, "{}", csv_header(n_pads, has_disk)).map_err(io)?;
-    csv_row(&mut sim, &mut *out)?;
+    let columns = record::columns(n_pads, has_disk);
+    writeln!(out, "{}", columns.join(",")).map_err(io)?;
+    let mut values = Vec::with_capacity(columns.len());
+    csv_row(&mut sim, &mut *out, &mut values, &columns)?;
     let mut plot = a.plot.as_ref().map(|_| {
         let eq = sim.equilibrium();
         TimePlot::new([eq.x, eq.y], a.speed_profile.is_some())
@@ -242,7 +211,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
             stopped = Some(e);
             break;
         }
-        csv_row(&mut sim, &mut *out)?;
+        csv_row(&mut sim, &mut *out, &mut values, &columns)?;
         if let Some(p) = plot.as_mut() {
             p.push(Sample::of(&sim));
         }

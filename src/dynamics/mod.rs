@@ -21,6 +21,7 @@ pub mod bearing;
 pub mod integrator;
 pub mod layout;
 pub mod linear;
+pub mod record;
 pub mod rotor;
 pub mod speed;
 pub(crate) mod system;
@@ -304,6 +305,15 @@ enum Work {
     Dopri5(DormandPrince),
     Rosenbrock(Box<Rosenbrock>),
 }
+
+// Hosts move a simulation to another thread or release their lock around it (the FMU's
+// instances on threads, the Python package's released GIL, Dask workers): it stays Send.
+const _: fn() = || {
+    fn send<T: Send>() {}
+    send::<Simulation>();
+    send::<crate::Bearing>();
+    send::<crate::BearingModel>();
+};
 
 /// A rotor on this bearing, integrated in time.
 pub struct Simulation {
