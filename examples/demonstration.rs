@@ -225,7 +225,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .filter(|m| m.frequency > 0.0)
             .take(2)
             .max_by(|a, b| {
-                let r = |m: &Mode| frequency_response(&model, &eq, &rotor, kind, m.frequency, force)[0].norm();
+                let r = |m: &Mode| {
+                    frequency_response(&model, &eq, &rotor, kind, m.frequency, force).map_or(0.0, |x| x[0].norm())
+                };
                 r(a).total_cmp(&r(b))
             })
             .unwrap()
@@ -313,7 +315,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             harmonics.push(HarmonicForce { axis: 1, amplitude, frequency: f, phase: -PI / 2.0 });
         }
         let force = [Complex::new(amplitude, 0.0), Complex::new(0.0, if rotating { -amplitude } else { 0.0 })];
-        let journal = frequency_response(&model, &eq, &rotor, ModelKind::Kc, 2.0 * PI * f, force);
+        let journal = frequency_response(&model, &eq, &rotor, ModelKind::Kc, 2.0 * PI * f, force)?;
         let settle = if f < omega / (2.0 * PI) { 4.0 } else { 0.3 };
         let total = settle + 8.0 / f;
         let mut recorder = Recorder::new(rotating && rerun_arg.is_some());

@@ -60,8 +60,8 @@ fn bridge(b: Bearing, rotor: Rotor, label: &str) {
     let amplitude = 0.01 * LOAD;
     for ratio in [0.5, 1.0, 2.0] {
         let force = [Complex::new(amplitude, 0.0), Complex::new(0.0, 0.0)];
-        let kc = frequency_response(&m, &eq, &rotor, ModelKind::Kc, ratio * omega(), force)[0];
-        let sync = frequency_response(&m, &eq, &rotor, ModelKind::Synchronous, ratio * omega(), force)[0];
+        let kc = frequency_response(&m, &eq, &rotor, ModelKind::Kc, ratio * omega(), force).unwrap()[0];
+        let sync = frequency_response(&m, &eq, &rotor, ModelKind::Synchronous, ratio * omega(), force).unwrap()[0];
         let nonlinear = steady_amplitude(&b, rotor, ModelKind::Nonlinear, ratio, amplitude);
         let kc_time = steady_amplitude(&b, rotor, ModelKind::Kc, ratio, amplitude);
         let e_nl = (nonlinear - kc).norm() / kc.norm();

@@ -95,7 +95,8 @@ fn with_a_small_preload_the_nonlinear_y_response_is_the_kc_one() {
             ModelKind::Kc,
             ratio * OMEGA,
             [Complex::new(0.0, 0.0), Complex::new(amp, 0.0)],
-        )[1];
+        )
+        .unwrap()[1];
         let f = ratio * OMEGA / (2.0 * PI);
         let h = HarmonicForce { axis: 1, amplitude: amp, frequency: f, phase: 0.0 };
         let inputs = Inputs {

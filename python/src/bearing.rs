@@ -266,7 +266,8 @@ impl NativeBearing {
                         op.omega,
                         // F = m e Ω² (cos Ωt, sin Ωt) = Re[(1, −i) m e Ω² e^{iΩt}].
                         [Complex::new(f, 0.0), Complex::new(0.0, -f)],
-                    );
+                    )
+                    .map_err(solve_error)?;
                     Ok([x[0].re, x[0].im, x[1].re, x[1].im])
                 })
                 .collect()

@@ -17,6 +17,7 @@ use super::rotor::Rotor;
 use super::system::System;
 use super::{Inputs, SpeedProfile};
 use crate::equilibrium::Equilibrium;
+use crate::error::SolveError;
 use crate::model::BearingModel;
 
 /// One eigenvalue of the linear system and its shape at the rotor stations.
@@ -272,7 +273,7 @@ pub fn frequency_response(
     kind: ModelKind,
     omega: f64,
     force: [Complex<f64>; 2],
-) -> [Complex<f64>; 2] {
+) -> Result<[Complex<f64>; 2], SolveError> {
     let mut sys = linear_system(model, eq, rotor, kind);
     let a = state_matrix(&mut sys, eq);
     let n = a.nrows();
@@ -284,6 +285,11 @@ pub fn frequency_response(
     let mut f = DVector::zeros(n);
     f[jx + 2] = force[0] / m;
     f[jx + 3] = force[1] / m;
-    let x = z.lu().solve(&f).expect("a regular dynamic stiffness");
-    [x[jx], x[jx + 1]]
+    // Singular only where iω is an eigenvalue: an undamped mode exactly at the forcing.
+    let x = z.lu().solve(&f).ok_or_else(|| SolveError::NoConvergence {
+        what: format!("the frequency response at {omega} rad/s (the forcing meets an undamped mode)"),
+        iterations: 0,
+        residual: f64::NAN,
+    })?;
+    Ok([x[jx], x[jx + 1]])
 }
