@@ -355,15 +355,15 @@ impl BearingDynamics {
             BearingDynamics::Nonlinear(b) => b
                 .model
                 .films
-                .iter()
+                .iter_mut()
                 .zip(&layout.pads)
                 .zip(rates)
                 .map(|((film, s), r)| {
-                    // On a copy: the film keeps its warm start (the cavitated set of its last
-                    // evaluation), so reading flows never changes the run that follows.
-                    let mut scratch = film.clone();
-                    scratch.solve(&film_state(j, &pad_values(s, y, r)), omega)?;
-                    Ok(scratch.flow())
+                    // On the film itself: what it keeps (the cavitated set as a warm start) is
+                    // forgotten at the start of every step (`Simulation::step`), so reading
+                    // flows never changes the run that follows (the FMU = simulate tests).
+                    film.solve(&film_state(j, &pad_values(s, y, r)), omega)?;
+                    Ok(film.flow())
                 })
                 .collect(),
             BearingDynamics::Linear(b) => Ok(b.table.at(omega)?.0.pads.iter().map(|p| p.flow).collect()),
