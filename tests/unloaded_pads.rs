@@ -2,7 +2,9 @@
 //! flooded and perturbed as a full film: on Someya's load-on-pad bearing its horizontal damping is
 //! that of an independent full-film solver and close to the databook, and the coefficients are
 //! continuous as the preload goes to zero. A pad whose film diverges carries nothing and is left
-//! out of the condensation.
+//! out of the condensation. In the time domain a flooded pad's film may fall below the groove
+//! pressure by the supply pressure before it cavitates, so the nonlinear model follows the KC one
+//! at m = 0 as well.
 
 mod common;
 
@@ -128,4 +130,60 @@ fn with_a_small_preload_the_nonlinear_y_response_is_the_kc_one() {
         );
         assert!(e < 0.01, "{e}");
     }
+}
+
+/// At m = 0 the side pads are flooded: uniform films of zero pressure. The KC model takes their
+/// full-film matrices, and with them (as in the limit m → 0, continuously) the y mode of this
+/// heavy rigid rotor is unstable, so there is no steady forced response to compare. The
+/// small-signal bridge is then the free motion: released from a tiny y displacement, the
+/// nonlinear model's oscillation grows at the KC eigenvalue, because its flooded pads' films may
+/// fall below the groove pressure by the supply pressure (`FLOODED_MARGIN`) before they cavitate
+/// and so respond as the full films the KC matrices describe.
+#[test]
+fn at_zero_preload_the_nonlinear_y_motion_follows_the_kc_eigenvalue() {
+    let b = lop(0.0);
+    let w = b.load_for_sommerfeld(OMEGA, 0.316);
+    let mut model = BearingModel::new(b.clone());
+    let eq = equilibrium::equilibrium(&mut model, &OperatingPoint { omega: OMEGA, load: [w, 0.0] }).unwrap();
+    assert!(eq.pads[1].loads.flooded && eq.pads[3].loads.flooded);
+    let rotor = Rotor::rigid(w / 9.81);
+    let kc = tiltpad::dynamics::linear::modes(&model, &eq, &rotor, ModelKind::Kc, 0.0);
+    let y_mode = kc.iter().filter(|m| m.frequency > 0.0 && m.labels().direction == "y").copied().next().unwrap();
+    let inputs =
+        Inputs { speed: SpeedProfile::Constant(OMEGA), static_load: [w, 0.0], external: [0.0, 0.0], harmonics: vec![] };
+    let mut sim = Simulation::new(b, rotor, ModelKind::Nonlinear, inputs, Settings::default()).unwrap();
+    let y0 = sim.equilibrium().y;
+    let mut st = sim.state().clone();
+    st.journal[1] += 1e-10;
+    sim.set_state(st).unwrap();
+    let f = y_mode.frequency / (2.0 * PI);
+    let dt = 1.0 / (f * 80.0);
+    let mut ys = vec![];
+    for _ in 0..(80 * 8) {
+        sim.step(dt).unwrap();
+        ys.push(sim.state().journal[1] - y0);
+    }
+    // Peaks by parabolic interpolation, after the first two (the start's transient).
+    let mut peaks = vec![];
+    for k in 1..ys.len() - 1 {
+        if ys[k] > ys[k - 1] && ys[k] >= ys[k + 1] && ys[k] > 0.0 {
+            let (a, b2, c) = (ys[k - 1], ys[k], ys[k + 1]);
+            let off = 0.5 * (a - c) / (a - 2.0 * b2 + c);
+            peaks.push(((k as f64 + 1.0 + off) * dt, b2 - 0.25 * (a - c) * off));
+        }
+    }
+    let (first, last) = (peaks[2], peaks[peaks.len() - 1]);
+    let cycles = (peaks.len() - 3) as f64;
+    let frequency = 2.0 * PI * cycles / (last.0 - first.0);
+    let log_dec = (first.1 / last.1).ln() / cycles;
+    println!(
+        "m = 0: nonlinear {:.3} Hz, log dec {log_dec:.4} (largest |y| {:.2e} m); KC {:.3} Hz, log dec {:.4}",
+        frequency / (2.0 * PI),
+        last.1,
+        f,
+        y_mode.log_decrement
+    );
+    assert!(y_mode.log_decrement < 0.0, "the KC y mode grows at m = 0");
+    assert!((frequency / y_mode.frequency - 1.0).abs() < 0.01, "frequency {frequency} vs {}", y_mode.frequency);
+    assert!((log_dec / y_mode.log_decrement - 1.0).abs() < 0.03, "log dec {log_dec} vs {}", y_mode.log_decrement);
 }

@@ -306,6 +306,13 @@ enum Work {
     Rosenbrock(Box<Rosenbrock>),
 }
 
+/// How far below the groove pressure the film of a pad flooded at equilibrium may fall in the
+/// time domain before it cavitates [Pa]: the oil supply's gauge pressure, 1 bar (tilting-pad
+/// bearings are fed at about 0.7–2 bar). Cavitation at the groove pressure would make such a
+/// pad push back on the closing side only, half the response of the full film its matrices
+/// describe (`tests/unloaded_pads.rs` checks the small-signal bridge at m = 0).
+pub const FLOODED_MARGIN: f64 = 1e5;
+
 // Hosts move a simulation to another thread or release their lock around it (the FMU's
 // instances on threads, the Python package's released GIL, Dask workers): it stays Send.
 const _: fn() = || {
@@ -496,7 +503,17 @@ impl Simulation {
             lookahead: None,
         };
         let dynamics = match kind {
-            ModelKind::Nonlinear => BearingDynamics::Nonlinear(bearing::nonlinear::NonlinearBearing::new(model)),
+            ModelKind::Nonlinear => {
+                let mut model = model;
+                // Pads flooded at equilibrium keep their full film for small motions, as the
+                // linear models' full-film matrices assume (see `FLOODED_MARGIN`).
+                for (film, p) in model.films.iter_mut().zip(&eq.pads) {
+                    if p.loads.flooded {
+                        film.set_flooded_margin(FLOODED_MARGIN);
+                    }
+                }
+                BearingDynamics::Nonlinear(bearing::nonlinear::NonlinearBearing::new(model))
+            }
             _ => BearingDynamics::Linear(bearing::linearised::LinearBearing::new(
                 kind,
                 bearing::speed_table::SpeedTable::new(model, &eq),

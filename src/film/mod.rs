@@ -191,6 +191,9 @@ pub struct PadFilm {
     dc_node: Vec<f64>,
     /// The pad's turbulence intermittency γ of the last solve.
     gamma: f64,
+    /// How far below the groove pressure a full film may fall before it cavitates, in units of
+    /// the field (0: the Reynolds condition p ≥ 0; see [`set_flooded_margin`](Self::set_flooded_margin)).
+    flooded_margin: f64,
     /// Active-set steps of the last Swift–Stieber solve (0 on the modal path).
     pub last_lcp_steps: usize,
     /// The loads of the last solve (or rate shift).
@@ -301,6 +304,7 @@ impl PadFilm {
             da_face: vec![0.0; n + 1],
             dc_node: vec![0.0; n],
             gamma: 0.0,
+            flooded_margin: 0.0,
             last_lcp_steps: 0,
             last_loads: PadLoads::default(),
             squeeze: [Squeeze::new(n, m), Squeeze::new(n, m)],
@@ -327,6 +331,15 @@ impl PadFilm {
     pub fn set_viscosity_ratios(&mut self, faces: &[f64], nodes: &[f64]) {
         self.visc_face.copy_from_slice(faces);
         self.visc_node.copy_from_slice(nodes);
+    }
+
+    /// Let a full film fall down to `margin` [Pa] below the groove pressure before it cavitates
+    /// (0: the Reynolds condition p ≥ 0). For a pad that is flooded at equilibrium (a uniform film
+    /// of zero pressure in a flooded bearing, whose oil is at the supply pressure): its small
+    /// motions then have the full film's two-sided response, the one its film matrices describe.
+    /// Only the full-film path uses it: a film that falls below it is solved with p ≥ 0.
+    pub fn set_flooded_margin(&mut self, margin: f64) {
+        self.flooded_margin = margin.max(0.0) / self.pressure_scale;
     }
 
     /// The pad's turbulence intermittency γ of the last solve (0 laminar, 1 fully turbulent).
@@ -479,7 +492,7 @@ impl PadFilm {
         }
         // Nothing drives pressure (the film diverges everywhere and nothing squeezes in): with an
         // M-matrix operator the complementarity solution is exactly p = 0.
-        if self.cavitation != Cavitation::None && self.rhs.iter().all(|&b| b <= 0.0) {
+        if self.cavitation != Cavitation::None && self.flooded_margin == 0.0 && self.rhs.iter().all(|&b| b <= 0.0) {
             self.field.fill(0.0);
             self.modes.fill(0.0);
             self.cavitated.fill(true);
@@ -495,7 +508,7 @@ impl PadFilm {
         modal::factor(m, &self.a_face, &self.c_node, self.inv_dt2, &self.eig, &mut self.inv_d);
         modal::solve_uniform(m, &self.a_face, self.inv_dt2, &self.inv_d, &self.beta, &self.rhs, &mut self.modes);
         modal::to_field(m, &self.modes, &self.sines, &mut self.field);
-        let negative = self.field.iter().any(|&p| p < 0.0);
+        let negative = self.field.iter().any(|&p| p < -self.flooded_margin);
         self.last_lcp_steps = 0;
         self.path = match (self.cavitation, negative) {
             (Cavitation::None, _) | (_, false) => {
@@ -615,7 +628,8 @@ impl PadFilm {
                     if st.at(n, m, &self.work_field, r) - self.work_col[r / m] < -tol_w {
                         return None;
                     }
-                } else if self.work_field[r] < -tol_p {
+                } else if self.work_field[r] < -tol_p - if self.path == Path::Modal { self.flooded_margin } else { 0.0 }
+                {
                     return None;
                 }
             }
