@@ -7,26 +7,7 @@
 
 mod common;
 
-use std::process::Command;
-
-fn python() -> String {
-    common::python("TILTPAD_PYTHON", "requirements.txt", "venv")
-}
-
 #[test]
 fn libcosim_runs_connects_and_instantiates_the_fmi2_fmus() {
-    let dir = common::scratch("cosim");
-    let root = env!("CARGO_MANIFEST_DIR");
-    let out = Command::new(python())
-        .arg(format!("{root}/tests/python/cosim_host.py"))
-        .arg(env!("CARGO_BIN_EXE_tiltpad"))
-        .arg(common::fmu_library())
-        .arg(format!("{root}/examples"))
-        .arg(&dir)
-        .output()
-        .expect("python");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    println!("{stdout}");
-    assert!(out.status.success(), "libcosimpy checks failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("all libcosimpy checks passed"));
+    common::python_host("cosim_host.py", "cosim", "all libcosimpy checks passed");
 }

@@ -6,26 +6,7 @@
 
 mod common;
 
-use std::process::Command;
-
-fn python() -> String {
-    common::python("TILTPAD_PYTHON", "requirements.txt", "venv")
-}
-
 #[test]
 fn fmpy_validates_simulates_rolls_back_and_linearises_the_fmus() {
-    let dir = common::scratch("fmpy");
-    let root = env!("CARGO_MANIFEST_DIR");
-    let out = Command::new(python())
-        .arg(format!("{root}/tests/python/fmpy_host.py"))
-        .arg(env!("CARGO_BIN_EXE_tiltpad"))
-        .arg(common::fmu_library())
-        .arg(format!("{root}/examples"))
-        .arg(&dir)
-        .output()
-        .expect("python");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    println!("{stdout}");
-    assert!(out.status.success(), "fmpy checks failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("all fmpy checks passed"));
+    common::python_host("fmpy_host.py", "fmpy", "all fmpy checks passed");
 }

@@ -154,19 +154,7 @@ fn free_decay_matches_the_kc_eigenvalue() {
         sim.step(dt).unwrap();
         xs.push(sim.state().disk.unwrap()[0] - x0);
     }
-    // Peaks by parabolic interpolation.
-    let mut peaks = vec![];
-    for k in 1..xs.len() - 1 {
-        if xs[k] > xs[k - 1] && xs[k] >= xs[k + 1] && xs[k] > 0.0 {
-            let (a, b2, c) = (xs[k - 1], xs[k], xs[k + 1]);
-            let off = 0.5 * (a - c) / (a - 2.0 * b2 + c);
-            peaks.push(((k as f64 + 1.0 + off) * dt, b2 - 0.25 * (a - c) * off));
-        }
-    }
-    let (first, last) = (peaks[2], peaks[peaks.len() - 1]);
-    let cycles = (peaks.len() - 3) as f64;
-    let frequency = 2.0 * PI * cycles / (last.0 - first.0);
-    let log_dec = (first.1 / last.1).ln() / cycles;
+    let (frequency, log_dec, _) = common::free_oscillation(&xs, dt);
     // The x mode is the one nearest in frequency.
     let nearest = |ms: &[tiltpad::dynamics::linear::Mode]| {
         *ms.iter()

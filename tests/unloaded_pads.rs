@@ -163,23 +163,11 @@ fn at_zero_preload_the_nonlinear_y_motion_follows_the_kc_eigenvalue() {
         sim.step(dt).unwrap();
         ys.push(sim.state().journal[1] - y0);
     }
-    // Peaks by parabolic interpolation, after the first two (the start's transient).
-    let mut peaks = vec![];
-    for k in 1..ys.len() - 1 {
-        if ys[k] > ys[k - 1] && ys[k] >= ys[k + 1] && ys[k] > 0.0 {
-            let (a, b2, c) = (ys[k - 1], ys[k], ys[k + 1]);
-            let off = 0.5 * (a - c) / (a - 2.0 * b2 + c);
-            peaks.push(((k as f64 + 1.0 + off) * dt, b2 - 0.25 * (a - c) * off));
-        }
-    }
-    let (first, last) = (peaks[2], peaks[peaks.len() - 1]);
-    let cycles = (peaks.len() - 3) as f64;
-    let frequency = 2.0 * PI * cycles / (last.0 - first.0);
-    let log_dec = (first.1 / last.1).ln() / cycles;
+    let (frequency, log_dec, last_peak) = common::free_oscillation(&ys, dt);
     println!(
         "m = 0: nonlinear {:.3} Hz, log dec {log_dec:.4} (largest |y| {:.2e} m); KC {:.3} Hz, log dec {:.4}",
         frequency / (2.0 * PI),
-        last.1,
+        last_peak,
         f,
         y_mode.log_decrement
     );

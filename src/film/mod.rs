@@ -155,6 +155,8 @@ pub struct PadFilm {
     /// Viscosity over the reference viscosity at the θ-faces and nodes (1 when isoviscous; the
     /// thermal model sets a profile along the arc, uniform across the film and axially).
     visc_face: Vec<f64>,
+    /// Their mean along the arc (the pad's nominal Reynolds number uses it).
+    visc_mean: f64,
     visc_node: Vec<f64>,
     /// Eigenvalue of −∂²/∂z̄² for each odd sine mode, its weight in a z-uniform load, and its
     /// axial integral; `sines[k·m + j − 1]` = sin(k' π j / nz), k' = 2k + 1.
@@ -276,6 +278,7 @@ impl PadFilm {
             node,
             face,
             visc_face: vec![1.0; n + 1],
+            visc_mean: 1.0,
             visc_node: vec![1.0; n],
             eig,
             beta,
@@ -330,6 +333,7 @@ impl PadFilm {
     /// [`arc_positions`]: Self::arc_positions
     pub fn set_viscosity_ratios(&mut self, faces: &[f64], nodes: &[f64]) {
         self.visc_face.copy_from_slice(faces);
+        self.visc_mean = faces.iter().sum::<f64>() / faces.len() as f64;
         self.visc_node.copy_from_slice(nodes);
     }
 
@@ -355,6 +359,7 @@ impl PadFilm {
     /// Back to the reference viscosity everywhere (isoviscous).
     pub fn clear_viscosity_ratios(&mut self) {
         self.visc_face.fill(1.0);
+        self.visc_mean = 1.0;
         self.visc_node.fill(1.0);
     }
 
@@ -439,8 +444,7 @@ impl PadFilm {
         };
         // The pad's intermittency from its nominal Reynolds number ρ Ω R Cp / μ at its mean
         // viscosity (see [`crate::flow`]): independent of the film's shape.
-        let mean_visc = self.visc_face.iter().sum::<f64>() / self.visc_face.len() as f64;
-        let (gamma, _) = self.flow.intermittency(self.flow.reynolds(self.cp, omega / mean_visc));
+        let (gamma, _) = self.flow.intermittency(self.flow.reynolds(self.cp, omega / self.visc_mean));
         self.gamma = gamma;
         for f in 0..=n {
             self.h_face[f] = film(&self.face, f);

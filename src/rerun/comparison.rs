@@ -170,16 +170,9 @@ impl Comparison {
         runs: &[Run],
         scales: Scales,
     ) -> Result<Self, String> {
-        let builder = ::rerun::RecordingStreamBuilder::new("tiltpad-demonstration");
-        let rec = match target {
-            Target::Spawn => builder.spawn(),
-            Target::Connect(None) => builder.connect_grpc(),
-            Target::Connect(Some(url)) => builder.connect_grpc_opts(url.clone()),
-            Target::Save(path) => builder.save(path),
-        }
-        .map_err(|e| format!("rerun: {e}"))?;
+        let rec = target.open("tiltpad-demonstration")?;
         let (_, pads) = eq.motion();
-        let film_factor = super::nice(0.12 * bearing.radius / bearing.clearance);
+        let film_factor = super::film_magnification(bearing);
         // The journal's excursion drawn at about the (magnified) clearance.
         let motion_factor = super::nice((0.9 * bearing.clearance / scales.journal_excursion.max(1e-12)).max(1.0));
         let c = Comparison {

@@ -50,6 +50,18 @@ impl Target {
         Self::parse_named("--rerun", text)
     }
 
+    /// A recording stream of application `app` to this target.
+    fn open(&self, app: &'static str) -> Result<RecordingStream, String> {
+        let builder = RecordingStreamBuilder::new(app);
+        match self {
+            Target::Spawn => builder.spawn(),
+            Target::Connect(None) => builder.connect_grpc(),
+            Target::Connect(Some(url)) => builder.connect_grpc_opts(url.clone()),
+            Target::Save(path) => builder.save(path),
+        }
+        .map_err(|e| format!("rerun: {e}"))
+    }
+
     /// As [`parse`](Self::parse), with errors naming `field`.
     pub fn parse_named(field: &str, text: &str) -> Result<Target, InputError> {
         let allowed = "spawn, connect, connect=URL or save=FILE.rrd";
@@ -108,17 +120,8 @@ impl Streamer {
         every: usize,
         warn_film: f64,
     ) -> Result<Self, String> {
-        let builder = RecordingStreamBuilder::new("tiltpad");
-        let rec = match target {
-            Target::Spawn => builder.spawn(),
-            Target::Connect(None) => builder.connect_grpc(),
-            Target::Connect(Some(url)) => builder.connect_grpc_opts(url.clone()),
-            Target::Save(path) => builder.save(path),
-        }
-        .map_err(|e| format!("rerun: {e}"))?;
-        // Clearance-sized lengths drawn at about 12 % of the journal radius.
-        let raw = 0.12 * bearing.radius / bearing.clearance;
-        let magnification = nice(raw);
+        let rec = target.open("tiltpad")?;
+        let magnification = film_magnification(bearing);
         let s = Streamer {
             rec,
             bearing: bearing.clone(),
@@ -369,6 +372,12 @@ impl Streamer {
     pub fn finish(&self) {
         let _ = self.rec.flush_blocking();
     }
+}
+
+/// The factor the bearing views magnify clearance-sized lengths by: they are drawn at about 12 %
+/// of the journal radius.
+fn film_magnification(bearing: &Bearing) -> f64 {
+    nice(0.12 * bearing.radius / bearing.clearance)
 }
 
 /// 1, 2 or 5 times a power of ten, the largest not above `x`.

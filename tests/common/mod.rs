@@ -149,3 +149,41 @@ pub fn python(env_var: &str, requirements: &str, venv: &str) -> String {
     assert!(out.status.success(), "{script} failed:\n{}", String::from_utf8_lossy(&out.stderr));
     String::from_utf8(out.stdout).unwrap().trim().to_string()
 }
+
+/// Angular frequency [rad/s], logarithmic decrement and last peak of a free oscillation sampled
+/// every `dt` seconds, from its positive peaks (each located by a parabola through three
+/// samples), leaving out the first two (the start's transient).
+pub fn free_oscillation(xs: &[f64], dt: f64) -> (f64, f64, f64) {
+    let mut peaks = vec![];
+    for k in 1..xs.len() - 1 {
+        if xs[k] > xs[k - 1] && xs[k] >= xs[k + 1] && xs[k] > 0.0 {
+            let (a, b, c) = (xs[k - 1], xs[k], xs[k + 1]);
+            let off = 0.5 * (a - c) / (a - 2.0 * b + c);
+            peaks.push(((k as f64 + 1.0 + off) * dt, b - 0.25 * (a - c) * off));
+        }
+    }
+    let (first, last) = (peaks[2], peaks[peaks.len() - 1]);
+    let cycles = (peaks.len() - 3) as f64;
+    (2.0 * std::f64::consts::PI * cycles / (last.0 - first.0), (first.1 / last.1).ln() / cycles, last.1)
+}
+
+/// Run a Python host script of `tests/python` with the test hosts' interpreter on the tiltpad
+/// binary, the FMU library, the examples and a scratch directory `name`; it must exit 0 and print
+/// `expect`. Returns its standard output.
+pub fn python_host(script: &str, name: &str, expect: &str) -> String {
+    let dir = scratch(name);
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = std::process::Command::new(python("TILTPAD_PYTHON", "requirements.txt", "venv"))
+        .arg(format!("{root}/tests/python/{script}"))
+        .arg(env!("CARGO_BIN_EXE_tiltpad"))
+        .arg(fmu_library())
+        .arg(format!("{root}/examples"))
+        .arg(&dir)
+        .output()
+        .expect("python");
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    println!("{stdout}");
+    assert!(out.status.success(), "{script} failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains(expect), "{script}: no \"{expect}\" in\n{stdout}");
+    stdout
+}
