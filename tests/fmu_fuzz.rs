@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::fmi::{DISCARD, ERROR, OK};
+use common::fmi::{Callbacks2, DISCARD, ERROR, OK};
 use libloading::Library;
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::io::{BufRead, BufReader, Write};
@@ -300,15 +300,6 @@ extern "C" fn quiet2(_: *mut c_void, _: *const c_char, _: c_int, _: *const c_cha
 }
 extern "C" fn quiet3(_: *mut c_void, _: c_int, _: *const c_char, _: *const c_char) {}
 
-#[repr(C)]
-struct Callbacks2 {
-    logger: extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, *const c_char),
-    allocate: *const c_void,
-    free: *const c_void,
-    step_finished: *const c_void,
-    env: *mut c_void,
-}
-
 fn child(dir: &str, version: u8, from: u64, to: u64) {
     let dir = std::path::PathBuf::from(dir);
     let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();
@@ -396,15 +387,7 @@ fn mutate(r: &mut Rng, bytes: &[u8]) -> Vec<u8> {
 
 /// One FMI 2 sequence; returns the calls made, the steps that succeeded, and the calls.
 fn sequence2(lib: &Library, dir: &std::path::Path, guid: &str, vars: &[Var], seed: u64) -> (usize, usize, Vec<String>) {
-    type Inst = unsafe extern "C" fn(
-        *const c_char,
-        c_int,
-        *const c_char,
-        *const c_char,
-        *const Callbacks2,
-        c_int,
-        c_int,
-    ) -> *mut c_void;
+    type Inst = common::fmi::Fmi2Instantiate;
     type Fn0 = unsafe extern "C" fn(*mut c_void) -> c_int;
     type GetR = unsafe extern "C" fn(*mut c_void, *const u32, usize, *mut f64) -> c_int;
     type SetR = unsafe extern "C" fn(*mut c_void, *const u32, usize, *const f64) -> c_int;
@@ -744,20 +727,7 @@ fn sequence3(
     vars: &[Var],
     seed: u64,
 ) -> (usize, usize, Vec<String>) {
-    type Inst = unsafe extern "C" fn(
-        *const c_char,
-        *const c_char,
-        *const c_char,
-        bool,
-        bool,
-        bool,
-        bool,
-        *const u32,
-        usize,
-        *mut c_void,
-        extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
-        *const c_void,
-    ) -> *mut c_void;
+    type Inst = common::fmi::Fmi3Instantiate;
     type Fn0 = unsafe extern "C" fn(*mut c_void) -> c_int;
     type GetF = unsafe extern "C" fn(*mut c_void, *const u32, usize, *mut f64, usize) -> c_int;
     type SetF = unsafe extern "C" fn(*mut c_void, *const u32, usize, *const f64, usize) -> c_int;

@@ -42,6 +42,33 @@ pub fn unpack_with(config: &str, coupling: &str, version: u8, library: &std::pat
 /// Messages the FMU logged, per instance (the environment pointer is a `Mutex<Vec<String>>`).
 pub type Log = Mutex<Vec<String>>;
 
+/// `fmi2Instantiate` (FMI 2.0.4 §2.1.5).
+pub type Fmi2Instantiate = unsafe extern "C" fn(
+    *const c_char,
+    c_int,
+    *const c_char,
+    *const c_char,
+    *const Callbacks2,
+    c_int,
+    c_int,
+) -> *mut c_void;
+
+/// `fmi3InstantiateCoSimulation` (FMI 3.0 §4.1.1), with its log-message callback.
+pub type Fmi3Instantiate = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    bool,
+    bool,
+    bool,
+    bool,
+    *const u32,
+    usize,
+    *mut c_void,
+    extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
+    *const c_void,
+) -> *mut c_void;
+
 // The FMI 2 logger is variadic; the FMU always calls it with the format "%s" and one string
 // argument, which on x86-64 and AArch64 Linux arrives exactly like a sixth named argument.
 extern "C" fn logger2(
@@ -63,13 +90,14 @@ extern "C" fn logger3(env: *mut c_void, status: c_int, cat: *const c_char, msg: 
     log.lock().unwrap().push(format!("[{status}] {cat}: {msg}"));
 }
 
+/// `fmi2CallbackFunctions` (FMI 2.0.4 §2.1.5).
 #[repr(C)]
-struct Callbacks2 {
-    logger: extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, *const c_char),
-    allocate: *const c_void,
-    free: *const c_void,
-    step_finished: *const c_void,
-    env: *mut c_void,
+pub struct Callbacks2 {
+    pub logger: extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, *const c_char),
+    pub allocate: *const c_void,
+    pub free: *const c_void,
+    pub step_finished: *const c_void,
+    pub env: *mut c_void,
 }
 
 /// An FMI 2 instance driven through the C ABI.
@@ -96,16 +124,7 @@ impl<'a> Fmu2<'a> {
             step_finished: std::ptr::null(),
             env: &*log as *const Log as *mut c_void,
         });
-        type Inst = unsafe extern "C" fn(
-            *const c_char,
-            c_int,
-            *const c_char,
-            *const c_char,
-            *const Callbacks2,
-            c_int,
-            c_int,
-        ) -> *mut c_void;
-        let f: Symbol<Inst> = unsafe { u.lib.get(b"fmi2Instantiate").unwrap() };
+        let f: Symbol<Fmi2Instantiate> = unsafe { u.lib.get(b"fmi2Instantiate").unwrap() };
         let (name, guid, res) =
             (CString::new("test").unwrap(), CString::new(guid).unwrap(), CString::new(resources).unwrap());
         let c = unsafe { f(name.as_ptr(), 1, guid.as_ptr(), res.as_ptr(), &*cb, 0, 0) };
@@ -311,21 +330,7 @@ impl<'a> Fmu3<'a> {
 
     pub fn try_new(u: &'a Unpacked, token: &str, resources: Option<&str>) -> (Option<Self>, Vec<String>) {
         let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
-        type Inst = unsafe extern "C" fn(
-            *const c_char,
-            *const c_char,
-            *const c_char,
-            bool,
-            bool,
-            bool,
-            bool,
-            *const u32,
-            usize,
-            *mut c_void,
-            extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
-            *const c_void,
-        ) -> *mut c_void;
-        let f: Symbol<Inst> = unsafe { u.lib.get(b"fmi3InstantiateCoSimulation").unwrap() };
+        let f: Symbol<Fmi3Instantiate> = unsafe { u.lib.get(b"fmi3InstantiateCoSimulation").unwrap() };
         let (name, token) = (CString::new("test3").unwrap(), CString::new(token).unwrap());
         let res = resources.map(|r| CString::new(r).unwrap());
         let env = &*log as *const Log as *mut c_void;
