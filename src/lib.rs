@@ -51,6 +51,7 @@ pub mod rerun;
 #[cfg(feature = "ros2")]
 pub mod ros2;
 pub mod single_pad;
+pub mod table_cache;
 pub mod thermal;
 
 pub use config::{BearingConfig, OperatingPoint};

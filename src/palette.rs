@@ -11,6 +11,8 @@ pub fn model_colour(kind: ModelKind) -> [u8; 3] {
         ModelKind::Nonlinear => [230, 120, 0],
         ModelKind::Kc => [70, 150, 230],
         ModelKind::Synchronous => [0, 170, 120],
+        // Okabe & Ito's vermillion: near the nonlinear model it approximates, still apart.
+        ModelKind::Tabulated => [213, 94, 0],
     }
 }
 
@@ -20,6 +22,7 @@ pub fn model_name(kind: ModelKind) -> &'static str {
         ModelKind::Nonlinear => "nonlinear",
         ModelKind::Kc => "KC",
         ModelKind::Synchronous => "synchronous",
+        ModelKind::Tabulated => "tabulated",
     }
 }
 

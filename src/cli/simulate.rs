@@ -15,6 +15,8 @@ pub enum ModelChoice {
     Nonlinear,
     Kc,
     Synchronous,
+    /// The nonlinear model with every pad's film loads interpolated in a table built once.
+    Tabulated,
 }
 
 impl From<ModelChoice> for ModelKind {
@@ -23,6 +25,7 @@ impl From<ModelChoice> for ModelKind {
             ModelChoice::Nonlinear => ModelKind::Nonlinear,
             ModelChoice::Kc => ModelKind::Kc,
             ModelChoice::Synchronous => ModelKind::Synchronous,
+            ModelChoice::Tabulated => ModelKind::Tabulated,
         }
     }
 }
@@ -152,7 +155,8 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     settings.tolerances.rtol = a.rtol;
     settings.integrator = a.integrator.into();
     let inputs = Inputs { speed, static_load: s.load, external: [0.0, 0.0], harmonics };
-    let mut sim = Simulation::new(s.bearing, s.rotor, kind, inputs, settings).map_err(sim_failure)?;
+    let store = std::sync::Arc::new(crate::table_cache::DiskStore::default_place());
+    let mut sim = Simulation::new_with_store(s.bearing, s.rotor, kind, inputs, settings, store).map_err(sim_failure)?;
 
     let mut out: Box<dyn Write> = match &a.output {
         Some(p) => Box::new(std::io::BufWriter::new(
@@ -237,6 +241,9 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         sim.evaluations,
         sim.jacobians
     );
+    if let Some(r) = sim.tabulation_report() {
+        eprintln!("{r}");
+    }
     if let (Some(p), Some(path)) = (plot, &a.plot) {
         let title = format!("{}: {} model", sim_title(&a.rotor.config), format!("{kind:?}").to_lowercase());
         p.write_svg(path, &title).map_err(Failure::Io)?;

@@ -29,6 +29,9 @@ pub(crate) mod system;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
+use std::sync::Arc;
+
+pub use bearing::tabulated::{NoStore, TableGrid, TableStore, TabulationReport};
 pub use bearing::{BearingOutput, ModelKind, PadRates};
 pub use integrator::{IntegratorKind, Tolerances};
 pub use rotor::{Rotor, RotorConfig, RotorKind};
@@ -460,7 +463,19 @@ impl Simulation {
         inputs: Inputs,
         settings: Settings,
     ) -> Result<Self, SimError> {
-        Self::build(bearing, rotor, kind, inputs, settings, false)
+        Self::build(bearing, rotor, kind, inputs, settings, false, Arc::new(NoStore))
+    }
+
+    /// [`new`](Self::new), with the tabulated model's tables kept in (and read from) `store`.
+    pub fn new_with_store(
+        bearing: Bearing,
+        rotor: Rotor,
+        kind: ModelKind,
+        inputs: Inputs,
+        settings: Settings,
+        store: Arc<dyn TableStore>,
+    ) -> Result<Self, SimError> {
+        Self::build(bearing, rotor, kind, inputs, settings, false, store)
     }
 
     /// A bearing element for a caller's rotor: the pads start from the static equilibrium under
@@ -472,7 +487,19 @@ impl Simulation {
         settings: Settings,
     ) -> Result<Self, SimError> {
         // The rotor is never used: the journal's acceleration is zero within a step.
-        Self::build(bearing, Rotor::rigid(1.0), kind, inputs, settings, true)
+        Self::build(bearing, Rotor::rigid(1.0), kind, inputs, settings, true, Arc::new(NoStore))
+    }
+
+    /// [`bearing_element`](Self::bearing_element), with the tabulated model's tables kept in
+    /// `store`.
+    pub fn bearing_element_with_store(
+        bearing: Bearing,
+        kind: ModelKind,
+        inputs: Inputs,
+        settings: Settings,
+        store: Arc<dyn TableStore>,
+    ) -> Result<Self, SimError> {
+        Self::build(bearing, Rotor::rigid(1.0), kind, inputs, settings, true, store)
     }
 
     fn build(
@@ -482,6 +509,7 @@ impl Simulation {
         inputs: Inputs,
         settings: Settings,
         prescribed: bool,
+        store: Arc<dyn TableStore>,
     ) -> Result<Self, SimError> {
         inputs.check()?;
         let limits = InputLimits::of(&bearing);
@@ -562,6 +590,17 @@ impl Simulation {
                 }
                 BearingDynamics::Nonlinear(bearing::nonlinear::NonlinearBearing::new(model))
             }
+            ModelKind::Tabulated => {
+                // The films as the equilibrium left them (a thermal bearing's frozen viscosity).
+                let copy = BearingModel { bearing: model.bearing.clone(), films: model.films.clone() };
+                let speeds = bearing::speed_table::SpeedTable::new(copy, &eq);
+                // The table reaches a little below the film limit at which the run stops.
+                let limit = 0.9 * settings.min_film_fraction;
+                let b =
+                    bearing::tabulated::TabulatedBearing::new(model, speeds, omega0, limit, Default::default(), store)
+                        .map_err(|e| SimError::Stopped { time: 0.0, reason: format!("the film tables: {e}") })?;
+                BearingDynamics::Tabulated(Box::new(b))
+            }
             _ => BearingDynamics::Linear(bearing::linearised::LinearBearing::new(
                 kind,
                 bearing::speed_table::SpeedTable::new(model, &eq),
@@ -596,6 +635,12 @@ impl Simulation {
         };
         sim.refresh_outputs(true).map_err(|e| SimError::Stopped { time: 0.0, reason: e.to_string() })?;
         Ok(sim)
+    }
+
+    /// The tabulated model's tables (build cost, stated error bound) and how well they held in
+    /// this run so far (None for the other models).
+    pub fn tabulation_report(&self) -> Option<TabulationReport> {
+        self.system.bearing.tabulation_report()
     }
 
     /// True for a [`bearing_element`](Self::bearing_element).
@@ -1225,7 +1270,7 @@ impl Simulation {
         let rates = self.rates.clone();
         self.unpack(&y, &rates);
         self.y = y;
-        if self.kind == ModelKind::Nonlinear {
+        if matches!(self.kind, ModelKind::Nonlinear | ModelKind::Tabulated) {
             let e = &out[2 + pads..];
             self.last.bearing = BearingOutput { fx: out[0], fy: out[1], min_film, max_pressure: e[0] };
             self.last.radial.clear();
@@ -1240,6 +1285,8 @@ impl Simulation {
             Ok(())
         } else {
             // A linear model evaluates in microseconds: its outputs and condensed rates exactly.
+            // (The tabulated model is as cheap, but its outputs come from the step ends like the
+            // nonlinear model's, so that the two agree row by row.)
             self.refresh_outputs(true)
         }
     }

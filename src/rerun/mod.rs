@@ -85,6 +85,7 @@ fn run_colour(name: &str, k: usize) -> [u8; 3] {
         "nonlinear" => crate::palette::model_colour(ModelKind::Nonlinear),
         "kc" => crate::palette::model_colour(ModelKind::Kc),
         "synchronous" => crate::palette::model_colour(ModelKind::Synchronous),
+        "tabulated" => crate::palette::model_colour(ModelKind::Tabulated),
         _ => COLORS[k % COLORS.len()],
     }
 }

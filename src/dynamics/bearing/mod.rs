@@ -4,7 +4,9 @@
 //!   every pad with the current geometry, speed and squeeze velocities;
 //! - [`ModelKind::Kc`] ([`linearised`]): the pad film matrices at the static equilibrium, pad DOFs
 //!   kept (the KC model), linear about the equilibrium of the current speed;
-//! - [`ModelKind::Synchronous`]: eight coefficients at ω = Ω, pad DOFs condensed away.
+//! - [`ModelKind::Synchronous`]: eight coefficients at ω = Ω, pad DOFs condensed away;
+//! - [`ModelKind::Tabulated`] ([`tabulated`]): the nonlinear model with every pad's film loads
+//!   interpolated in a table built once from exact solves (hard real time).
 //!
 //! The linear models follow the speed: their equilibria and matrices come from a table over
 //! speed ([`speed_table`]), interpolated, so that a run-up sees the coefficients of the speed it
@@ -18,6 +20,7 @@
 pub(crate) mod linearised;
 pub(crate) mod nonlinear;
 pub(crate) mod speed_table;
+pub(crate) mod tabulated;
 
 use nalgebra::Matrix4;
 use serde::{Deserialize, Serialize};
@@ -33,6 +36,7 @@ pub enum ModelKind {
     Nonlinear,
     Kc,
     Synchronous,
+    Tabulated,
 }
 
 /// Bearing output of one evaluation.
@@ -279,6 +283,7 @@ pub(crate) fn add_pad_jacobian(
 pub(crate) enum BearingDynamics {
     Nonlinear(nonlinear::NonlinearBearing),
     Linear(linearised::LinearBearing),
+    Tabulated(Box<tabulated::TabulatedBearing>),
 }
 
 impl BearingDynamics {
@@ -298,6 +303,7 @@ impl BearingDynamics {
         match self {
             BearingDynamics::Nonlinear(b) => b.evaluate(layout, omega, j, y, dy, warm, rates),
             BearingDynamics::Linear(b) => b.evaluate(layout, omega, j, y, dy, rates),
+            BearingDynamics::Tabulated(b) => b.evaluate(layout, omega, j, y, dy, warm, rates),
         }
     }
 
@@ -315,6 +321,7 @@ impl BearingDynamics {
         match self {
             BearingDynamics::Nonlinear(b) => b.jacobian(layout, omega, j, y, rates, add),
             BearingDynamics::Linear(b) => b.jacobian(layout, omega, add),
+            BearingDynamics::Tabulated(b) => b.jacobian(layout, omega, j, y, rates, add),
         }
     }
 
@@ -327,6 +334,7 @@ impl BearingDynamics {
         let none = PadRates::default();
         match self {
             BearingDynamics::Nonlinear(b) => at(&b.model.films, &mut |k| pad_values(&layout.pads[k], y, &none)),
+            BearingDynamics::Tabulated(b) => at(&b.model.films, &mut |k| pad_values(&layout.pads[k], y, &none)),
             BearingDynamics::Linear(b) => {
                 let kind = b.kind;
                 match b.table.at(omega) {
@@ -367,6 +375,7 @@ impl BearingDynamics {
                 })
                 .collect(),
             BearingDynamics::Linear(b) => Ok(b.table.at(omega)?.0.pads.iter().map(|p| p.flow).collect()),
+            BearingDynamics::Tabulated(b) => b.flows(omega),
         }
     }
 
@@ -382,6 +391,7 @@ impl BearingDynamics {
             BearingDynamics::Linear(b) => {
                 Ok(b.table.at(omega)?.0.pads.iter().fold(BearingFlow::default(), |a, p| a.plus(&p.flow)))
             }
+            BearingDynamics::Tabulated(b) => Ok(b.flows(omega)?.iter().fold(BearingFlow::default(), |a, p| a.plus(p))),
         }
     }
 
@@ -395,6 +405,7 @@ impl BearingDynamics {
     ) -> Result<usize, SolveError> {
         match self {
             BearingDynamics::Nonlinear(b) => b.make_consistent(layout, omega, j, y),
+            BearingDynamics::Tabulated(b) => b.make_consistent(layout, omega, j, y),
             BearingDynamics::Linear(_) => Ok(0),
         }
     }
@@ -410,7 +421,7 @@ impl BearingDynamics {
     pub fn pressure_fields(&self) -> Vec<(usize, usize, Vec<f64>)> {
         match self {
             BearingDynamics::Nonlinear(b) => b.pressure_fields(),
-            BearingDynamics::Linear(_) => Vec::new(),
+            BearingDynamics::Linear(_) | BearingDynamics::Tabulated(_) => Vec::new(),
         }
     }
 
@@ -418,7 +429,16 @@ impl BearingDynamics {
     pub fn geometry(&self) -> &crate::geometry::Bearing {
         match self {
             BearingDynamics::Nonlinear(b) => &b.model.bearing,
+            BearingDynamics::Tabulated(b) => &b.model.bearing,
             BearingDynamics::Linear(b) => &b.table.model().bearing,
+        }
+    }
+
+    /// The tabulated model's report (None for the other models).
+    pub fn tabulation_report(&self) -> Option<tabulated::TabulationReport> {
+        match self {
+            BearingDynamics::Tabulated(b) => Some(b.report()),
+            _ => None,
         }
     }
 
@@ -426,6 +446,7 @@ impl BearingDynamics {
     pub fn radial_loads(&self) -> &[f64] {
         match self {
             BearingDynamics::Nonlinear(b) => &b.radial,
+            BearingDynamics::Tabulated(b) => &b.radial,
             BearingDynamics::Linear(b) => &b.radial,
         }
     }

@@ -155,7 +155,7 @@ impl NonlinearBearing {
 /// stopped at the unloading boundary if an iterate leaves the loaded branch (there the pad's
 /// pressure vanishes and its moment with it, so the constraint holds and the rate is
 /// continuous in the state). More than `max_iterations` Newton steps is an error.
-fn solve_condensed(
+pub(super) fn solve_condensed(
     film: &mut PadFilm,
     s: &crate::dynamics::layout::PadSlots,
     params: &PadParams,
