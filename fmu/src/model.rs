@@ -312,10 +312,14 @@ impl Model {
             cfg.pivot_stiffness = (p.pivot_stiffness > 0.0).then_some(p.pivot_stiffness);
         }
         let bearing = cfg.validate().map_err(|e| format!("the bearing with these parameters is invalid: {e}"))?;
+        // Every item by name, and no catch-all: an item added to the enumeration without a model
+        // here is an error, not the nonlinear model.
         let kind = match MODEL_TYPE.item(p.model) {
+            Some("nonlinear") => ModelKind::Nonlinear,
             Some("KC") => ModelKind::Kc,
             Some("synchronous") => ModelKind::Synchronous,
-            _ => ModelKind::Nonlinear,
+            Some("tabulated") => ModelKind::Tabulated,
+            other => return Err(format!("the model {} ({other:?}) has no bearing model", p.model)),
         };
         if !(start_speed > 0.0) {
             return Err(bad("speed", start_speed, "a speed > 0 rad/s at the start (the film carries no load at rest)"));
@@ -345,9 +349,9 @@ impl Model {
                     unbalance: p.unbalance,
                     cross_coupling: p.cross_coupling,
                 };
-                Simulation::new(bearing, rotor, kind, inputs, settings)
+                Simulation::new_with_store(bearing, rotor, kind, inputs, settings, table_store())
             }
-            Coupling::Bearing => Simulation::bearing_element(bearing, kind, inputs, settings),
+            Coupling::Bearing => Simulation::bearing_element_with_store(bearing, kind, inputs, settings, table_store()),
         };
         let mut sim = sim.map_err(|e| e.to_string())?;
         // The wall-clock budget next to the evaluation count: its bounds are within the core's
@@ -691,4 +695,9 @@ mod tests {
             [14.0, 15.0, 16.0, 17.0]
         );
     }
+}
+
+/// Where the tabulated model keeps its tables: the same directory as the CLI's.
+fn table_store() -> std::sync::Arc<dyn tiltpad::dynamics::TableStore> {
+    std::sync::Arc::new(tiltpad::table_cache::DiskStore::default_place())
 }

@@ -58,7 +58,7 @@ impl Enumeration {
         self.items.iter().find(|i| i.0 == value).map(|i| i.1)
     }
 
-    /// "1 (nonlinear), 2 (KC) or 3 (synchronous)".
+    /// "1 (nonlinear), 2 (KC), 3 (synchronous) or 4 (tabulated)".
     pub fn allowed(&self) -> String {
         let parts: Vec<String> = self.items.iter().map(|(v, n, _)| format!("{v} ({n})")).collect();
         match parts.split_last() {
@@ -75,6 +75,11 @@ pub const MODEL_TYPE: Enumeration = Enumeration {
         (1, "nonlinear", "Reynolds equation of every pad solved at every evaluation"),
         (2, "KC", "pad film matrices at the static equilibrium of the current speed, pad DOFs kept"),
         (3, "synchronous", "eight coefficients at the running speed, pads condensed away"),
+        (
+            4,
+            "tabulated",
+            "the nonlinear model with each pad's film loads interpolated in a table built once (kept in ~/.cache/tiltpad/tables)",
+        ),
     ],
 };
 

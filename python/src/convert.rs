@@ -63,8 +63,9 @@ pub fn model_kind(name: &str) -> PyResult<ModelKind> {
         "nonlinear" => Ok(ModelKind::Nonlinear),
         "kc" => Ok(ModelKind::Kc),
         "synchronous" => Ok(ModelKind::Synchronous),
+        "tabulated" => Ok(ModelKind::Tabulated),
         other => {
-            Err(input_error(InputError::new("model", format!("{other:?}"), "\"nonlinear\", \"kc\" or \"synchronous\"")))
+            Err(input_error(InputError::new("model", format!("{other:?}"), "\"nonlinear\", \"kc\", \"synchronous\" or \"tabulated\"")))
         }
     }
 }

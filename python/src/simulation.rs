@@ -127,10 +127,10 @@ impl NativeSimulation {
         };
         let b = bearing.bearing.clone();
         let sim = if element {
-            compute(py, move || Simulation::bearing_element(b, kind, inputs, settings).map_err(sim_error))?
+            compute(py, move || Simulation::bearing_element_with_store(b, kind, inputs, settings, table_store()).map_err(sim_error))?
         } else {
             let rotor = convert::rotor(cfg, rotor, mass, unbalance, cross_coupling)?;
-            compute(py, move || Simulation::new(b, rotor, kind, inputs, settings).map_err(sim_error))?
+            compute(py, move || Simulation::new_with_store(b, rotor, kind, inputs, settings, table_store()).map_err(sim_error))?
         };
         Ok(NativeSimulation { sim })
     }
@@ -325,4 +325,9 @@ impl NativeSimulation {
         let bytes: Vec<u8> = data.iter().flat_map(|v| v.to_ne_bytes()).collect();
         Ok((PyBytes::new(py, &bytes), n, stop))
     }
+}
+
+/// The tabulated model's tables, kept where the CLI keeps them.
+fn table_store() -> std::sync::Arc<dyn tiltpad::dynamics::TableStore> {
+    std::sync::Arc::new(tiltpad::table_cache::DiskStore::default_place())
 }

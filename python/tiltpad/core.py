@@ -353,7 +353,7 @@ class Simulation:
     """A stepping time-domain simulation (the core's ``Simulation``), as ``tiltpad simulate``
     builds it.
 
-    ``Simulation(bearing, model="nonlinear"|"kc"|"synchronous", speed_rpm=None,
+    ``Simulation(bearing, model="nonlinear"|"kc"|"synchronous"|"tabulated", speed_rpm=None,
     speed_profile=None, load=None, rotor=None, mass=None, unbalance=None, cross_coupling=None,
     forces=(), external=None, rtol=1e-6, integrator="ros34pw2")`` starts at the static
     equilibrium. ``speed_profile`` is [(t, rpm), ...] (piecewise linear); ``forces`` harmonic
@@ -508,7 +508,7 @@ def simulate(bearing: Bearing, duration: float, speed_rpm=None, speed_profile=No
     ``duration`` seconds, a row every ``output_interval`` (the start included).
 
     ``speed_rpm`` constant (default the file's) or ``speed_profile`` [(t, rpm), ...];
-    ``model`` "nonlinear", "kc" or "synchronous"; ``rotor`` a dict like the file's ``"rotor"``
+    ``model`` "nonlinear", "kc", "synchronous" or "tabulated"; ``rotor`` a dict like the file's ``"rotor"``
     section (default the file's), ``mass`` a rigid rotor's mass, ``unbalance`` m e [kg m],
     ``cross_coupling`` Q [N/m]; ``forces`` harmonic journal forces, each
     ``{"axis": "x", "amplitude": N, "frequency": Hz, "phase_deg": 0}`` or ``("x", N, Hz[, deg])``

@@ -78,7 +78,9 @@ pub fn run_node(a: &Args) -> Result<(), Failure> {
     let speed = SpeedProfile::constant_rpm(rpm)?;
     let inputs = Inputs { speed, static_load: load, external: [0.0, 0.0], harmonics: vec![] };
     let settings = Settings { integrator: a.integrator.into(), ..Settings::default() };
-    let sim = Simulation::new(bearing, rotor, kind, inputs, settings).map_err(|e| Failure::Io(e.to_string()))?;
+    let store = std::sync::Arc::new(crate::table_cache::DiskStore::default_place());
+    let sim = Simulation::new_with_store(bearing, rotor, kind, inputs, settings, store)
+        .map_err(|e| Failure::Io(e.to_string()))?;
     let options = Options {
         namespace: a.namespace.clone(),
         rate: a.rate,

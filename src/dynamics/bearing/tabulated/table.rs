@@ -146,7 +146,8 @@ impl PadTable {
     /// to (a, b); None outside the table (beyond the film limit or r_cap).
     #[allow(clippy::type_complexity)]
     fn coordinates(&self, a: f64, b: f64) -> Option<(f64, f64, f64, [f64; 2], [f64; 2])> {
-        let r = a.hypot(b);
+        // (sqrt, not hypot: the values are of order one, and hypot costs four times as much.)
+        let r = (a * a + b * b).sqrt();
         let psi = b.atan2(a);
         // c(ψ) = max over the arc of cos(ψ − φ), and dc/dψ.
         let (c, dc) = if psi > self.phi_lead && psi < self.phi_trail {
@@ -315,7 +316,7 @@ impl PadTable {
     fn interpolate_checked(&self, k: &PadKinematics, omega: f64, refuse_poor: bool) -> Option<TableLoads> {
         let (s1, s2) = self.drive(k, omega);
         let (psi, u, h, du, dh) = self.coordinates(k.a, k.b)?;
-        let smag = s1.hypot(s2);
+        let smag = (s1 * s1 + s2 * s2).sqrt();
         let beta = s2.atan2(s1);
         let g = self.grid;
         // Grid coordinates.
@@ -507,4 +508,121 @@ pub(crate) fn exact_pad_frame(
     let l = film.solve(s, omega)?;
     let (sp, cpv) = film.pad().pivot_angle.sin_cos();
     Ok((l.fx * cpv + l.fy * sp, -l.fx * sp + l.fy * cpv, l.max_pressure))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn five_pad_film() -> PadFilm {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/five-pad-lbp.json");
+        let b = crate::config::load_file(std::path::Path::new(path)).unwrap().1;
+        PadFilm::new(&b, 0)
+    }
+
+    const OMEGA: f64 = 7000.0 * PI / 30.0;
+
+    /// The identity the table rests on: at a fixed film shape the loads scale with the drive s
+    /// (cavitated set and all), whatever speed and rates make up s.
+    #[test]
+    fn the_film_loads_are_homogeneous_in_the_drive() {
+        let mut film = five_pad_film();
+        let w = OMEGA * film.couette_sinc();
+        for (a, b, beta) in [(0.7, 0.1, -1.9), (0.9, -0.2, 0.3), (0.4, 0.3, 2.8), (0.96, 0.05, -2.6)] {
+            let at = |film: &mut PadFilm, omega: f64, mag: f64| {
+                let w = omega * film.couette_sinc();
+                let (s1, s2) = (mag * f64::cos(beta), mag * f64::sin(beta));
+                let k = PadKinematics { a, b, a_dot: 0.5 * (s2 - w * b), b_dot: 0.5 * (w * a - s1) };
+                let s = film.state_of_kinematics(&k);
+                exact_pad_frame(film, &s, omega).unwrap()
+            };
+            let base = at(&mut film, OMEGA, w);
+            let scale = base.0.hypot(base.1).max(1e-9);
+            for (omega, lambda) in [(OMEGA, 0.3), (OMEGA, 2.5)] {
+                let l = at(&mut film, omega, lambda * w);
+                let err = (l.0 - lambda * base.0).hypot(l.1 - lambda * base.1);
+                assert!(err <= 1e-9 * lambda * scale, "a {a} b {b} beta {beta} lambda {lambda}: {l:?} vs {base:?}");
+            }
+        }
+    }
+
+    /// The table's derivatives are those of its interpolant (central differences), and the
+    /// interpolant at a node is the node's exact value.
+    #[test]
+    fn derivatives_are_the_interpolants_and_nodes_are_exact() {
+        let film = five_pad_film();
+        let grid = TableGrid { direction: 32, radial: 12, drive: 24 };
+        let t = PadTable::build(&film, OMEGA, 0.018, grid, 2).unwrap();
+        let k = PadKinematics { a: 0.62, b: 0.11, a_dot: 3.0, b_dot: -40.0 };
+        let l = t.interpolate(&k, OMEGA).unwrap();
+        let h = 1e-6;
+        for i in 0..4 {
+            let shifted = |d: f64| {
+                let mut q = k;
+                let w = t.couette(OMEGA);
+                // Move one of (a, b, s₁, s₂) alone: s depends on a, b too, so compensate.
+                match i {
+                    0 => {
+                        q.a += d;
+                        q.b_dot += 0.5 * w * d;
+                    }
+                    1 => {
+                        q.b += d;
+                        q.a_dot -= 0.5 * w * d;
+                    }
+                    2 => q.b_dot -= 0.5 * d * w,
+                    _ => q.a_dot += 0.5 * d * w,
+                }
+                t.interpolate(&q, OMEGA).unwrap()
+            };
+            let step = if i < 2 { h } else { h };
+            let (p, m) = (shifted(step), shifted(-step));
+            let unit = if i < 2 { 1.0 } else { t.couette(OMEGA) };
+            let fd_r = (p.fr - m.fr) / (2.0 * step * unit);
+            let fd_t = (p.ft - m.ft) / (2.0 * step * unit);
+            let scale = l.fr.hypot(l.ft);
+            assert!((fd_r - l.d_fr[i]).abs() <= 1e-5 * scale, "d fr / d{i}: {fd_r} vs {}", l.d_fr[i]);
+            assert!((fd_t - l.d_ft[i]).abs() <= 1e-5 * scale, "d ft / d{i}: {fd_t} vs {}", l.d_ft[i]);
+        }
+        // A node: exact.
+        let mut f = film.clone();
+        let (psi, u) = t.node_coordinates(3.0, 7.0);
+        let (a, b, _) = t.shape_at(psi, u);
+        let beta = -PI + 2.0 * PI * 5.0 / 24.0;
+        let exact = t.solve_exact(&mut f, OMEGA, a, b, beta, 1.0).unwrap();
+        let w = t.couette(OMEGA);
+        let k = PadKinematics { a, b, a_dot: 0.5 * (beta.sin() - w * b), b_dot: 0.5 * (w * a - beta.cos()) };
+        let l = t.interpolate(&k, OMEGA).unwrap();
+        assert!((l.fr - exact[0]).hypot(l.ft - exact[1]) <= 1e-9 * exact[0].hypot(exact[1]), "{l:?} vs {exact:?}");
+    }
+
+    /// Finer grids are closer to the exact film (third-order interpolation: the error at a
+    /// loaded pad's state falls by at least 8 when the grid is doubled), and the bytes read back
+    /// as the same table.
+    #[test]
+    fn the_error_converges_with_the_grid_and_the_table_round_trips() {
+        let film = five_pad_film();
+        let mut f = film.clone();
+        // A loaded pad near the five-pad example's bottom pad at equilibrium, moving.
+        let k = PadKinematics { a: 0.78, b: 0.16, a_dot: 2.0, b_dot: -15.0 };
+        let s = f.state_of_kinematics(&k);
+        let exact = exact_pad_frame(&mut f, &s, OMEGA).unwrap();
+        let err = |grid: TableGrid| {
+            let t = PadTable::build(&film, OMEGA, 0.018, grid, 2).unwrap();
+            let l = t.interpolate(&k, OMEGA).unwrap();
+            ((l.fr - exact.0).hypot(l.ft - exact.1) / exact.0.hypot(exact.1), t)
+        };
+        let (coarse, _) = err(TableGrid { direction: 24, radial: 8, drive: 18 });
+        let (fine, t) = err(TableGrid { direction: 48, radial: 16, drive: 36 });
+        // Observed 1.16e-1 and 2.8e-3 (a factor 42); third order gives 8.
+        assert!(fine < coarse / 8.0, "coarse {coarse:.3e}, fine {fine:.3e}");
+        let back = PadTable::from_bytes(&film, 0.018, t.grid, &t.to_bytes()).unwrap();
+        assert_eq!(back.data, t.data);
+        assert_eq!(back.poor, t.poor);
+        assert_eq!(back.stated, t.stated);
+        assert!(
+            PadTable::from_bytes(&film, 0.018, TableGrid { direction: 24, radial: 8, drive: 18 }, &t.to_bytes())
+                .is_none()
+        );
+    }
 }
