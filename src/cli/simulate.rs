@@ -113,16 +113,23 @@ fn csv_row(
 /// One CSV row: the speed in rpm to 6 decimals; forces, the film, pressure, power and flows to 7
 /// significant digits; positions, angles and rates to 10 (what the tests compare to).
 fn write_row(columns: &[String], values: &[f64], out: &mut dyn Write) -> std::io::Result<()> {
+    use std::fmt::Write as _;
+    let mut line = String::with_capacity(16 * values.len());
     for (k, (name, v)) in columns.iter().zip(values).enumerate() {
-        let sep = if k == 0 { "" } else { "," };
+        if k > 0 {
+            line.push(',');
+        }
         match name.as_str() {
-            "speed_rpm" => write!(out, "{sep}{v:.6}")?,
+            "speed_rpm" => {
+                let _ = write!(line, "{v:.6}");
+            }
             "fx" | "fy" | "min_film" | "max_pressure" | "power_loss" | "inlet_flow" | "side_flow" | "outlet_flow"
-            | "squeeze_flow" => write!(out, "{sep}{v:.6e}")?,
-            _ => write!(out, "{sep}{v:.9e}")?,
+            | "squeeze_flow" => super::text::push_scientific(&mut line, *v, 6),
+            _ => super::text::push_scientific(&mut line, *v, 9),
         }
     }
-    writeln!(out)
+    line.push('\n');
+    out.write_all(line.as_bytes())
 }
 
 pub fn run(a: &Args) -> Result<(), Failure> {

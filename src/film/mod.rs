@@ -139,6 +139,8 @@ impl Basis {
 #[derive(Clone)]
 pub struct PadFilm {
     pad: PadGeometry,
+    /// sin θp, cos θp of the pivot angle (the film shape of every state needs them).
+    pivot_sin_cos: (f64, f64),
     cavitation: Cavitation,
     flow: FlowModel,
     /// Interior nodes along the arc.
@@ -275,6 +277,7 @@ impl PadFilm {
         let cp = bearing.clearance;
         PadFilm {
             pad,
+            pivot_sin_cos: pad.pivot_angle.sin_cos(),
             cavitation: bearing.cavitation,
             flow: bearing.flow_model(),
             n,
@@ -328,6 +331,11 @@ impl PadFilm {
             last_loads: PadLoads::default(),
             squeeze: [Squeeze::new(n, m), Squeeze::new(n, m)],
         }
+    }
+
+    /// sin θp, cos θp of the pad's pivot angle.
+    pub(crate) fn pivot_sin_cos(&self) -> (f64, f64) {
+        self.pivot_sin_cos
     }
 
     /// The pad this film belongs to.
@@ -428,7 +436,7 @@ impl PadFilm {
 
     /// Film-thickness coefficients h̄(φ) = c0 − a cos φ − b sin φ of a state.
     fn film_shape(&self, s: &FilmState) -> (f64, f64, f64) {
-        let (sp, cpv) = self.pad.pivot_angle.sin_cos();
+        let (sp, cpv) = self.pivot_sin_cos;
         let e_r = s.x * cpv + s.y * sp;
         let e_t = -s.x * sp + s.y * cpv;
         let a = self.pad.preload + (e_r - s.pivot) / self.cp;
@@ -443,7 +451,7 @@ impl PadFilm {
     /// (a, b) through the operator and on (s₁, s₂) through the load alone, linearly up to the
     /// cavitated set (the tabulated model rests on this).
     pub(crate) fn pad_kinematics(&self, s: &FilmState) -> PadKinematics {
-        let (sp, cpv) = self.pad.pivot_angle.sin_cos();
+        let (sp, cpv) = self.pivot_sin_cos;
         let (_, a, b) = self.film_shape(s);
         let v_r = s.vx * cpv + s.vy * sp;
         let v_t = -s.vx * sp + s.vy * cpv;
@@ -452,7 +460,7 @@ impl PadFilm {
 
     /// A state (journal only, pad at zero tilt and deflection) with the given pad-frame kinematics.
     pub(crate) fn state_of_kinematics(&self, k: &PadKinematics) -> FilmState {
-        let (sp, cpv) = self.pad.pivot_angle.sin_cos();
+        let (sp, cpv) = self.pivot_sin_cos;
         let (e_r, e_t) = ((k.a - self.pad.preload) * self.cp, k.b * self.cp);
         let (v_r, v_t) = (k.a_dot * self.cp, k.b_dot * self.cp);
         FilmState {

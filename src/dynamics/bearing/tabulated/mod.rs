@@ -349,11 +349,9 @@ impl TabulatedBearing {
 
     /// Each pad's anchor at `omega`: the exact load at the equilibrium of that speed minus the
     /// table's there (pad frame).
-    fn anchors_at(&mut self, omega: f64) -> Result<Vec<[f64; 2]>, SolveError> {
-        if let Some((w, a)) = &self.anchors {
-            if *w == omega {
-                return Ok(a.clone());
-            }
+    fn anchors_at(&mut self, omega: f64) -> Result<(), SolveError> {
+        if self.anchors.as_ref().is_some_and(|(w, _)| *w == omega) {
+            return Ok(());
         }
         let tables = self.tables_for(omega)?;
         let (point, _) = self.speeds.at(omega)?;
@@ -362,7 +360,7 @@ impl TabulatedBearing {
         let mut out = Vec::with_capacity(point.pads.len());
         for (k, (film, p)) in self.model.films.iter().zip(&point.pads).enumerate() {
             let kin = film.pad_kinematics(&film_state(&j, &[p.tilt, 0.0, p.pivot, 0.0]));
-            let (sp, cpv) = film.pad().pivot_angle.sin_cos();
+            let (sp, cpv) = film.pivot_sin_cos();
             let exact = [p.loads[0] * cpv + p.loads[1] * sp, -p.loads[0] * sp + p.loads[1] * cpv];
             let anchor = match Self::table_loads(&tables, self.shape_of[k], &kin, omega) {
                 Some(t) if p.loaded => [exact[0] - t.fr, exact[1] - t.ft],
@@ -370,8 +368,13 @@ impl TabulatedBearing {
             };
             out.push(anchor);
         }
-        self.anchors = Some((omega, out.clone()));
-        Ok(out)
+        self.anchors = Some((omega, out));
+        Ok(())
+    }
+
+    /// Pad `k`'s anchor at the speed of the last [`anchors_at`](Self::anchors_at).
+    fn anchor(&self, k: usize) -> [f64; 2] {
+        self.anchors.as_ref().map_or([0.0; 2], |(_, a)| a[k])
     }
 
     /// Pad `k` at DOF values `v`: from the table if the state is inside it, else solved exactly.
@@ -406,14 +409,15 @@ impl TabulatedBearing {
         // is 1e-9, where its loads are exact).
         let loaded = t.fr.hypot(t.ft) > UNLOADED * film.natural_force(omega);
         let (fr, ft) = if loaded { (t.fr + anchor[0], t.ft + anchor[1]) } else { (0.0, 0.0) };
-        let (sp, cpv) = film.pad().pivot_angle.sin_cos();
+        let (sp, cpv) = film.pivot_sin_cos();
         let (cp, rpiv) = (film.clearance(), film.pivot_radius());
         let loads = PadLoads {
             fx: fr * cpv - ft * sp,
             fy: fr * sp + ft * cpv,
             moment: rpiv * ft,
             radial: -fr,
-            min_film: film.min_film(&fs),
+            // (set by `evaluate`, which needs it once per pad, not per constraint iteration)
+            min_film: f64::INFINITY,
             max_pressure: if loaded { t.max_pressure } else { 0.0 },
             loaded,
             flooded: false,
@@ -500,12 +504,13 @@ impl TabulatedBearing {
             if !(next.tilt_rate.is_finite() && next.pivot_rate.is_finite()) {
                 break;
             }
-            // A step this small (the warm start of an integrator step is within it of the root)
-            // leaves a residual of its square: the loads follow it linearly, without another
+            // A step this small (1e-4 of the film's natural squeeze velocity Cp Ω; the warm start
+            // of an integrator step is usually within it of the root) leaves a residual of the
+            // order of its square, 1e-8 of the load: the loads follow it linearly, without another
             // interpolation (∂L/∂rate = −B's columns).
             let step = [next.tilt_rate - rate.tilt_rate, next.pivot_rate - rate.pivot_rate];
             let (cp, w) = (self.model.films[k].clearance(), omega.abs().max(1.0));
-            if step[0].abs() * rpiv <= 1e-7 * cp * w && step[1].abs() <= 1e-7 * cp * w {
+            if step[0].abs() * rpiv <= 1e-4 * cp * w && step[1].abs() <= 1e-4 * cp * w {
                 let d = e.damping;
                 let shift = |row: usize| -(d[(row, 2)] * step[0] + d[(row, 3)] * step[1]);
                 e.loads.fx += shift(0);
@@ -587,17 +592,20 @@ impl TabulatedBearing {
         rates: &mut [PadRates],
     ) -> Result<BearingOutput, SolveError> {
         let tables = self.tables_for(omega)?;
-        let anchors = self.anchors_at(omega)?;
+        self.anchors_at(omega)?;
         let mut out = BearingOutput { min_film: f64::INFINITY, ..Default::default() };
         self.evaluations += 1;
         let check = self.evaluations % CHECK_INTERVAL == 1;
         for k in 0..layout.pads.len() {
             let s = layout.pads[k];
-            let (rate, e) = self.solve_pad(&tables, anchors[k], k, &s, j, y, warm[k], omega)?;
+            let (rate, e) = self.solve_pad(&tables, self.anchor(k), k, &s, j, y, warm[k], omega)?;
             rates[k] = rate;
-            let l = e.loads;
-            self.radial[k] = l.radial;
+            let mut l = e.loads;
             let v = pad_values(&s, y, &rate);
+            if e.tabulated {
+                l.min_film = self.model.films[k].min_film(&film_state(j, &v));
+            }
+            self.radial[k] = l.radial;
             let fp = self.params.pivot_force(k, v[2]).0;
             write_pad_rows(&s, &self.params, &v, l.moment, l.radial, fp, l.loaded, dy);
             out.fx += l.fx;
@@ -625,7 +633,7 @@ impl TabulatedBearing {
         y: &mut [f64],
     ) -> Result<usize, SolveError> {
         let tables = self.tables_for(omega)?;
-        let anchors = self.anchors_at(omega)?;
+        self.anchors_at(omega)?;
         for k in 0..layout.pads.len() {
             let s = layout.pads[k];
             if !(s.tilt_algebraic || s.pivot_algebraic) {
@@ -640,7 +648,7 @@ impl TabulatedBearing {
                 tilt_rate: s.tilt_rate.map_or(0.0, |i| y[i]),
                 pivot_rate: s.pivot_rate.map_or(0.0, |i| y[i]),
             };
-            let (rate, _) = self.solve_pad(&tables, anchors[k], k, &condensed, j, y, warm, omega)?;
+            let (rate, _) = self.solve_pad(&tables, self.anchor(k), k, &condensed, j, y, warm, omega)?;
             if let (true, Some(i)) = (s.tilt_algebraic, s.tilt_rate) {
                 y[i] = rate.tilt_rate;
             }
@@ -662,11 +670,11 @@ impl TabulatedBearing {
         mut add: impl FnMut(Row, usize, f64),
     ) -> Result<(), SolveError> {
         let tables = self.tables_for(omega)?;
-        let anchors = self.anchors_at(omega)?;
+        self.anchors_at(omega)?;
         for k in 0..layout.pads.len() {
             let s = &layout.pads[k];
             let v = pad_values(s, y, &rates[k]);
-            let e = self.pad_eval(&tables, anchors[k], k, j, &v, omega, true)?;
+            let e = self.pad_eval(&tables, self.anchor(k), k, j, &v, omega, true)?;
             let kp = self.params.pivot_force(k, v[2]).1;
             add_pad_jacobian(layout, k, s, &self.params, &e.stiffness, &e.damping, kp, e.loads.loaded, &mut add);
         }
