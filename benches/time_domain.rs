@@ -96,7 +96,7 @@ fn steel_file() -> std::path::PathBuf {
 
 /// The user's path: `tiltpad simulate` as a whole process, writing its CSV with a row every
 /// 0.1 ms (flows and power included), on the case's bearing file and unbalance.
-fn cli_run(c: &Case, csv: &std::path::Path) {
+fn cli_run(c: &Case, csv: &std::path::Path, model: &str) {
     let file = match c.file {
         Some(f) => format!("{}/examples/{f}", env!("CARGO_MANIFEST_DIR")),
         None => steel_file().display().to_string(),
@@ -104,6 +104,7 @@ fn cli_run(c: &Case, csv: &std::path::Path) {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_tiltpad"))
         .args(["simulate", &file, "--duration", &c.duration.to_string(), "--output-interval", "1e-4"])
         .args(["--unbalance", &c.rotor.unbalance.to_string(), "--output", &csv.display().to_string()])
+        .args(["--model", model])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -149,7 +150,17 @@ fn bench(c: &mut Criterion) {
                 let csv = std::env::temp_dir().join("tiltpad-bench.csv");
                 c.bench_function(
                     &format!("tiltpad simulate {} s, {}, CSV every 0.1 ms, whole process", case.duration, case.name),
-                    |b| b.iter(|| cli_run(&case, &csv)),
+                    |b| b.iter(|| cli_run(&case, &csv, "nonlinear")),
+                );
+                // The tabulated model on the same path, its tables read from the cache (the
+                // first run, outside the measurement, builds them: about 25 s on 2 cores).
+                cli_run(&case, &csv, "tabulated");
+                c.bench_function(
+                    &format!(
+                        "tiltpad simulate {} s, {}, --model tabulated (tables cached), CSV every 0.1 ms, whole process",
+                        case.duration, case.name
+                    ),
+                    |b| b.iter(|| cli_run(&case, &csv, "tabulated")),
                 );
             }
             if integrator == IntegratorKind::Dopri5 && case.duration < 0.01 {

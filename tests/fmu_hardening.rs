@@ -277,6 +277,29 @@ fn linear_models_compute_the_minimum_film_from_their_own_displacements() {
     assert!(u.xml.contains("The KC and synchronous models have no pressure field"));
 }
 
+/// Item 4, the tabulated model, runs through the FMU like the others and follows the nonlinear
+/// model's orbit within 1 % of its size (its tables built on first use, or read from the cache).
+#[test]
+fn the_tabulated_model_runs_in_the_fmu_and_follows_the_nonlinear_orbit() {
+    let u = unpack("five-pad-lbp.json", "journal", 2);
+    let orbit = |model: i32| {
+        let f = Fmu2::new(&u);
+        assert_eq!(f.set_int("model", model), OK);
+        assert_eq!(f.set("unbalance", 1e-4), OK);
+        f.init();
+        run(&f, 0.0, 1e-4, 200, &["journal_x", "journal_y", "min_film_thickness"])
+    };
+    let (exact, table) = (orbit(1), orbit(4));
+    let span = |c: usize| {
+        exact.iter().map(|r| r[c]).fold(f64::MIN, f64::max) - exact.iter().map(|r| r[c]).fold(f64::MAX, f64::min)
+    };
+    let size = 0.5 * span(0).max(span(1));
+    let off = exact.iter().zip(&table).map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1])).fold(0.0, f64::max);
+    assert!(off < 0.01 * size, "the tabulated orbit is off by {:.3e} of its size", off / size);
+    let film = exact.iter().zip(&table).map(|(a, b)| ((a[2] - b[2]) / a[2]).abs()).fold(0.0, f64::max);
+    assert!(film < 0.01, "min film off by {film:.3e}");
+}
+
 #[test]
 fn model_and_integrator_are_enumerations() {
     let u = unpack("five-pad-lbp.json", "journal", 2);
@@ -293,8 +316,8 @@ fn model_and_integrator_are_enumerations() {
     assert_eq!(f.set_int("model", 2), OK);
     assert_eq!(f.get_int("model"), (ERROR, 0), "no getter before initialisation");
     let f = Fmu2::new(&u);
-    assert_eq!(f.set_int("model", 4), ERROR);
-    assert!(f.messages().contains("1 (nonlinear), 2 (KC) or 3 (synchronous)"), "{}", f.messages());
+    assert_eq!(f.set_int("model", 5), ERROR);
+    assert!(f.messages().contains("1 (nonlinear), 2 (KC), 3 (synchronous) or 4 (tabulated)"), "{}", f.messages());
 
     let u3 = unpack("five-pad-lbp.json", "journal", 3);
     assert!(u3.xml.contains("<EnumerationType name=\"BearingModel\">"));
@@ -635,8 +658,8 @@ fn a_repeated_value_reference_cannot_hide_an_invalid_value() {
     let f = Fmu2::new(&u);
     let model = common::vr_of(&u.xml, "model");
     let set_i: libloading::Symbol<SetInt2> = f.sym("fmi2SetInteger");
-    assert_eq!(unsafe { set_i(f.c, [model, model].as_ptr(), 2, [4, 2].as_ptr()) }, ERROR);
-    assert!(f.messages().contains("`model` = 4"), "{}", f.messages());
+    assert_eq!(unsafe { set_i(f.c, [model, model].as_ptr(), 2, [5, 2].as_ptr()) }, ERROR);
+    assert!(f.messages().contains("`model` = 5"), "{}", f.messages());
     let f = Fmu2::new(&u);
     let viscosity = common::vr_of(&u.xml, "viscosity");
     assert_eq!(f.set_vrs(&[viscosity, viscosity], &[-1.0, 0.01]), ERROR);
@@ -651,8 +674,8 @@ fn a_repeated_value_reference_cannot_hide_an_invalid_value() {
     let g = Fmu3::new(&u3);
     let model = common::vr_of(&u3.xml, "model");
     let set_l: libloading::Symbol<SetI64> = g.sym("fmi3SetInt64");
-    assert_eq!(unsafe { set_l(g.c, [model, model].as_ptr(), 2, [4, 2].as_ptr(), 2) }, ERROR);
-    assert!(g.messages().contains("`model` = 4"), "{}", g.messages());
+    assert_eq!(unsafe { set_l(g.c, [model, model].as_ptr(), 2, [5, 2].as_ptr(), 2) }, ERROR);
+    assert!(g.messages().contains("`model` = 5"), "{}", g.messages());
     let g = Fmu3::new(&u3);
     let unbalance = common::vr_of(&u3.xml, "unbalance");
     let set_f: libloading::Symbol<SetF3> = g.sym("fmi3SetFloat64");

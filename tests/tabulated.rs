@@ -64,7 +64,7 @@ fn the_tabulated_model_follows_the_exact_orbit_within_one_percent() {
     // The run checked itself against exact solves, and stayed within the build's bound.
     assert!(r.checks >= 5, "{r}");
     assert!(r.checked_error.loaded <= r.stated_error.loaded && r.checked_error.light <= r.stated_error.light, "{r}");
-    assert!(r.stated_error.loaded <= 1e-3 && r.stated_error.light <= 1e-4, "{r}");
+    assert!(r.stated_error.loaded <= 1e-2 && r.stated_error.light <= 1e-3, "{r}");
     // The second run reads the stored tables and repeats the first exactly.
     let (again, _, sim2) = run(ModelKind::Tabulated, store);
     assert_eq!(sim2.tabulation_report().unwrap().cached, 1);

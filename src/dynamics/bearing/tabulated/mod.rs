@@ -87,7 +87,7 @@ impl std::fmt::Display for TabulationReport {
         write!(
             f,
             "film tables: {} pad table(s) at {} speed(s) ({} from the cache), {} film solves in {:.2} s, {:.1} MB; force error between \
-             the nodes (every cell's centre checked; {} cells above 1e-3 / 1e-4 solved exactly) up to {:.2e} of a \
+             the nodes (every cell's centre checked; {} cells above 1e-2 / 1e-3 solved exactly) up to {:.2e} of a \
              loaded pad's force and {:.2e} of the natural force on lightly loaded pads; in {} checks of this run against exact solves {:.2e} and {:.2e}; {} pad evaluation(s) \
              outside the table solved exactly",
             self.tables,
@@ -260,11 +260,13 @@ impl TabulatedBearing {
                 TableKey::Speed(_) => format!("{:016x}", omega.to_bits()),
             };
             let description = format!(
-                "{:?}|pad {j}|{:?}|{:?}|{:016x}|{speed}|v1",
+                "{:?}|pad {j}|{:?}|{:?}|{:016x}|{speed}|{}|{}|v1",
                 self.model.bearing,
                 film.viscosity_profile(),
                 self.grid,
-                self.limit.to_bits()
+                self.limit.to_bits(),
+                table::POOR_LOADED,
+                table::POOR_LIGHT
             );
             let store_key = format!("{:016x}", fnv1a(description.as_bytes()));
             let cached =

@@ -78,9 +78,15 @@ pub(crate) struct PadTable {
 
 /// A cell whose centre is off the exact force by more than this fraction of a loaded pad's
 /// force is solved exactly instead.
-pub const POOR_LOADED: f64 = 1e-3;
+///
+/// Why 1 % and not less: the exact discrete film is itself rough at the 1e-3 level wherever
+/// nodes cavitate (each node that changes state puts a small kink into the loads), so refining
+/// the table does not shrink the set of cells above 1e-3: on the five-pad example, 20 % of the
+/// cells of a 96 × 32 × 72 table were above it, 21 % of a 192 × 32 × 48 one and 24 % of a
+/// 96 × 32 × 36 one. Above 1e-2 are 4.5 %.
+pub const POOR_LOADED: f64 = 1e-2;
 /// ... or by more than this fraction of the natural force on a lightly loaded pad.
-pub const POOR_LIGHT: f64 = 1e-4;
+pub const POOR_LIGHT: f64 = 1e-3;
 
 /// `f(film, row)` for `rows` rows on `threads` threads (each with its own copy of the film), the
 /// rows' values concatenated in order.
