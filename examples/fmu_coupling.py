@@ -36,6 +36,8 @@ parser.add_argument("--unbalance", type=float, default=2e-3, help="m_u e [kg m]"
 parser.add_argument("--duration", type=float, default=0.03, help="simulated time [s]")
 parser.add_argument("--step", type=float, default=1e-4, help="communication step of the coupled run [s]")
 parser.add_argument("--plot", help="write the orbits to this PNG")
+parser.add_argument("--model", type=int, default=1,
+                    help="the FMUs' BearingModel item: 1 nonlinear (default), 2 KC, 3 synchronous, 4 tabulated")
 args = parser.parse_args()
 
 
@@ -48,7 +50,8 @@ def open_fmu(path, name):
     return fmu, {n: v.valueReference for n, v in variables.items()}, variables
 
 
-def start(fmu):
+def start(fmu, refs):
+    fmu.setInteger([refs["model"]], [args.model])
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
@@ -60,7 +63,7 @@ mass = float(jvars["journal_mass"].start)
 load = np.array([float(jvars["static_load_x"].start), float(jvars["static_load_y"].start)])
 omega = float(jvars["speed"].start)
 journal.setReal([jv["unbalance"]], [args.unbalance])
-start(journal)
+start(journal, jv)
 h_out = 1e-4
 t_ref, orbit_ref = [], []
 for k in range(round(args.duration / h_out)):
@@ -75,7 +78,7 @@ t_ref, orbit_ref = np.array(t_ref), np.array(orbit_ref)
 def coupled(h):
     """The rotor here, the bearing in the FMU, communication step h."""
     bearing, bv, _ = open_fmu(args.bearing_fmu, f"bearing-{h}")
-    start(bearing)
+    start(bearing, bv)
     knowns = [bv[n] for n in ("journal_x", "journal_y", "journal_vx", "journal_vy")]
     forces = [bv["bearing_force_x"], bv["bearing_force_y"]]
     x = np.array(bearing.getReal(knowns[:2]))  # starts at the static equilibrium

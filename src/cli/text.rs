@@ -58,17 +58,39 @@ pub fn push_scientific(out: &mut String, value: f64, digits: usize) {
         if (frac - 0.5).abs() < 1e-4 {
             return fallback(out);
         }
-        let n = scaled.round() as u64;
-        let text = n.to_string();
+        let mut n = scaled.round() as u64;
+        // The digits of n (exactly digits + 1 of them), most significant first.
+        let mut buf = [b'0'; 16];
+        for d in (0..=digits).rev() {
+            buf[d] = b'0' + (n % 10) as u8;
+            n /= 10;
+        }
         if value < 0.0 {
             out.push('-');
         }
-        out.push_str(&text[..1]);
+        out.push(buf[0] as char);
         if digits > 0 {
             out.push('.');
-            out.push_str(&text[1..]);
+            out.push_str(std::str::from_utf8(&buf[1..=digits]).expect("ASCII digits"));
         }
-        let _ = write!(out, "e{e}");
+        out.push('e');
+        if e < 0 {
+            out.push('-');
+        }
+        let mut exp = [0u8; 4];
+        let mut k = e.unsigned_abs();
+        let mut len = 0;
+        loop {
+            exp[len] = b'0' + (k % 10) as u8;
+            len += 1;
+            k /= 10;
+            if k == 0 {
+                break;
+            }
+        }
+        for &c in exp[..len].iter().rev() {
+            out.push(c as char);
+        }
         return;
     }
     fallback(out)

@@ -409,7 +409,8 @@ impl TabulatedBearing {
         // 1e-8 of the natural force, measured on the five-pad example's top pad): below 1e-6 of
         // the natural force a pad counts as carrying nothing (the exact model's own threshold
         // is 1e-9, where its loads are exact).
-        let loaded = t.fr.hypot(t.ft) > UNLOADED * film.natural_force(omega);
+        let floor = UNLOADED * film.natural_force(omega);
+        let loaded = t.fr * t.fr + t.ft * t.ft > floor * floor;
         let (fr, ft) = if loaded { (t.fr + anchor[0], t.ft + anchor[1]) } else { (0.0, 0.0) };
         let (sp, cpv) = film.pivot_sin_cos();
         let (cp, rpiv) = (film.clearance(), film.pivot_radius());
@@ -486,7 +487,7 @@ impl TabulatedBearing {
         for _ in 0..MAX_RATE_ITERATIONS {
             let r_tilt = if massless_tilt { e.loads.moment } else { 0.0 };
             let r_piv = if massless_pivot { e.loads.radial - fp } else { 0.0 };
-            let scale = e.loads.fx.hypot(e.loads.fy).max(1e-6 * natural);
+            let scale = (e.loads.fx * e.loads.fx + e.loads.fy * e.loads.fy).sqrt().max(1e-6 * natural);
             if r_tilt.abs() <= 1e-10 * scale * rpiv && r_piv.abs() <= 1e-10 * scale {
                 return Ok((rate, e));
             }
