@@ -26,6 +26,9 @@ def _csv(text):
          dict(unbalance=2e-4, speed_profile=[(0, 6000), (0.004, 7000)])),
         ("five-pad-lbp-flexible.json", "nonlinear", ["--force", "y:500:100", "--rotor", "rigid", "--mass", "40"],
          dict(forces=[{"axis": "y", "amplitude": 500, "frequency": 100}], mass=40)),
+        # The CLI builds the film tables (or reads them from ~/.cache/tiltpad/tables); Python reads
+        # the same tables.
+        ("five-pad-lbp.json", "tabulated", ["--unbalance", "1e-4"], dict(unbalance=1e-4)),
     ],
 )
 def test_simulate_equals_the_cli(name, model, extra, kwargs, cli):
