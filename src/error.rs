@@ -69,6 +69,9 @@ pub enum SolveError {
     NoConvergence { what: String, iterations: usize, residual: f64 },
     /// The operating point itself is outside what the model can do (e.g. zero speed for statics).
     Invalid(InputError),
+    /// The wall-clock budget of the step under way ran out (inside an integrator step: the step
+    /// is abandoned, the state stays that of the last accepted one).
+    Deadline,
 }
 
 impl fmt::Display for SolveError {
@@ -79,6 +82,7 @@ impl fmt::Display for SolveError {
                 write!(f, "{what} did not converge in {iterations} iterations (residual {residual:.3e})")
             }
             SolveError::Invalid(e) => e.fmt(f),
+            SolveError::Deadline => write!(f, "the step's wall-clock budget ran out"),
         }
     }
 }

@@ -904,16 +904,18 @@ fn a_wall_clock_budget_ends_a_stiff_step_with_discard_at_the_last_good_state() {
         best = best.min(elapsed);
         println!(
             "FMI {version}, run {attempt}: a 10 ms step at unbalance {unbalance} kg m under a budget of {budget} s: \
-             status {status} after {elapsed:.4} s (bound {:.4} s: budget + 20 % + one internal step measured at most \
+             status {status} after {elapsed:.4} s (bound {:.4} s: budget + 20 %; one internal step takes at most \
              {internal:.4} s), stopped at t = {last:e} s",
-            1.2 * budget + internal
+            1.2 * budget
         );
         assert_eq!(status, DISCARD, "FMI {version}: {messages}");
         assert!(messages.contains("wall-clock budget of 0.05 s"), "FMI {version}: {messages}");
         assert!(!terminated, "FMI {version}: the budget does not end the simulation");
         assert!(last > 0.0 && last < h, "FMI {version}: lastSuccessfulTime {last}");
+        // The acceptance: no step past its budget by more than 20 % (an integrator step past the
+        // deadline is abandoned mid-way, so one film evaluation is the most it can overrun).
         if attempt == 2 {
-            assert!(best <= 1.2 * budget + internal, "FMI {version}: the step ran {best} s at least");
+            assert!(best <= 1.2 * budget, "FMI {version}: the step ran {best} s at least (internal step {internal} s)");
         }
         assert!(outputs.iter().all(|v| v.is_finite()) && outputs[4] > 0.0, "{outputs:?}");
     }

@@ -503,3 +503,36 @@ fn a_nearly_unloaded_pad_does_not_stop_a_large_unbalance_run() {
     assert!(text.contains("minimum film fell below its limit"), "{text}");
     assert!(sim.state().time > 0.015, "stopped at {}", sim.state().time);
 }
+
+/// Issue 21's acceptance: no spurious stop on a sweep of large unbalances (0.05–0.4 kg m, 10 ms
+/// steps). Every run either goes on, reaches the film limit (the valid stop, with that message), or
+/// ends a step at its wall-clock budget (10 s here, the FMU's default) at its last good state;
+/// never a solver failure on a valid state.
+#[test]
+#[ignore = "up to a few minutes: the largest unbalances are very stiff"]
+fn a_sweep_of_large_unbalances_stops_only_at_the_film_limit_or_the_budget() {
+    for k in 1..=8 {
+        let unbalance = 0.05 * k as f64;
+        let b = common::example("five-pad-lbp.json");
+        let rotor = Rotor { unbalance, ..Rotor::rigid(50.0) };
+        let mut sim = Simulation::new(b, rotor, ModelKind::Nonlinear, inputs(vec![]), Settings::default()).unwrap();
+        sim.set_step_time_budget(Some(10.0)).unwrap();
+        let mut how = String::from("ran 30 ms");
+        for _ in 0..3 {
+            match sim.step(0.01) {
+                Ok(_) => continue,
+                Err(e @ SimError::TimeLimit { .. }) => {
+                    how = format!("budget at t = {:.4e} s ({e})", sim.state().time);
+                    break;
+                }
+                Err(e) => {
+                    let text = e.to_string();
+                    assert!(text.contains("minimum film fell below its limit"), "unbalance {unbalance}: {text}");
+                    how = format!("film limit at t = {:.4e} s", sim.state().time);
+                    break;
+                }
+            }
+        }
+        eprintln!("unbalance {unbalance:.2} kg m: {how}");
+    }
+}

@@ -377,6 +377,10 @@ struct SystemOde<'a> {
     eval: Evaluation,
     /// The spin speed of the last `rhs`.
     omega: f64,
+    /// The wall-clock deadline of the step under way: an evaluation past it fails with
+    /// [`SolveError::Deadline`], so that one integrator step (four stages and a Jacobian) cannot
+    /// carry a step far past its budget.
+    deadline: Option<std::time::Instant>,
 }
 
 /// Outputs of the integrators' memory without Jacobian rows: max pressure, power loss, inlet,
@@ -389,8 +393,15 @@ fn step_end_values(max_pressure: f64, f: &crate::equilibrium::BearingFlow) -> [f
 }
 
 impl<'a> SystemOde<'a> {
+    fn check_deadline(&self) -> Result<(), SolveError> {
+        match self.deadline {
+            Some(d) if std::time::Instant::now() >= d => Err(SolveError::Deadline),
+            _ => Ok(()),
+        }
+    }
+
     fn new(system: &'a mut System, inputs: &'a Inputs, warm: &'a [PadRates]) -> Self {
-        SystemOde { system, inputs, warm, eval: Evaluation::default(), omega: 0.0 }
+        SystemOde { system, inputs, warm, eval: Evaluation::default(), omega: 0.0, deadline: None }
     }
 }
 
@@ -408,6 +419,7 @@ impl Ode for SystemOde<'_> {
         self.system.algebraic()
     }
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64], out: &mut [f64]) -> Result<(), SolveError> {
+        self.check_deadline()?;
         self.system.rhs(self.inputs, t, y, dy, self.warm, &mut self.eval)?;
         self.omega = self.inputs.speed.at(t).0;
         out[0] = self.eval.bearing.fx;
@@ -429,6 +441,7 @@ impl Ode for SystemOde<'_> {
         jac: &mut DMatrix<f64>,
         out_jac: &mut DMatrix<f64>,
     ) -> Result<(), SolveError> {
+        self.check_deadline()?;
         if self.system.layout.massless == Massless::Condensed {
             // The condensed rates at this state.
             let mut dy = vec![0.0; y.len()];
@@ -1398,6 +1411,7 @@ impl Simulation {
             }
         };
         let mut ode = SystemOde::new(&mut self.system, &self.inputs, &warm);
+        ode.deadline = self.deadline;
         let result = rb.advance(&mut ode, &mut memory, t_end, &self.scale, &tol, self.deadline);
         let (time, outcome) = match result {
             Ok(s) => {

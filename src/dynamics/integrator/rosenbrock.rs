@@ -256,7 +256,10 @@ impl Rosenbrock {
             let (t, h) = (mem.end.t, mem.h.clamp(tol.min_step, tol.max_step));
             if mem.jacobian_age.is_none_or(|age| age >= MAX_JACOBIAN_AGE) {
                 let y = mem.end.y.clone();
-                self.take_jacobian(ode, t, &y, mem).map_err(|error| AdvanceError::Rhs { error, time: t })?;
+                self.take_jacobian(ode, t, &y, mem).map_err(|error| match error {
+                    SolveError::Deadline => AdvanceError::Deadline { time: t },
+                    error => AdvanceError::Rhs { error, time: t },
+                })?;
                 stats.jacobians += 1;
             }
             let outcome = self.try_step(ode, mem, t, h, scale, tol, &mut stats);
@@ -292,6 +295,7 @@ impl Rosenbrock {
                         return Err(AdvanceError::StepUnderflow { time: t });
                     }
                 }
+                Err(SolveError::Deadline) => return Err(AdvanceError::Deadline { time: mem.end.t }),
                 Err(error) => {
                     // A stage outside the film's range: retry much smaller, with a fresh Jacobian.
                     stats.rejected += 1;
