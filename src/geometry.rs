@@ -5,7 +5,7 @@
 //! is φ = θ − θp; the leading edge (where the journal surface enters the pad) is at
 //! φ = −α and the trailing edge at φ = β − α, with α = offset·β.
 //!
-//! Film thickness of a rigid pad (PHYSICS.md):
+//! Film thickness of a rigid pad (docs/theory.md):
 //! `h = Cp − (Cp − Cb) cos φ − x cos θ − y sin θ + ξ cos φ − Rpiv δ sin φ`,
 //! positive tilt δ closes the trailing-edge film, positive ξ moves the pivot outward.
 

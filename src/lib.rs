@@ -6,7 +6,7 @@
 //! condensation onto the journal, the "KC" reduction ([`reduction`]), next to the synchronous
 //! one, and the single-pad two-DOF view of Wagner & Allaire (2022) ([`single_pad`]).
 //!
-//! Conventions (see `PHYSICS.md` of the project): X along the static load, Y 90° ahead in the
+//! Conventions (see `docs/theory.md`): X along the static load, Y 90° ahead in the
 //! direction of rotation, angles from +X in the direction of rotation. Stiffness
 //! `K_ab = −∂F_a/∂q_b`, damping `B_ab = −∂F_a/∂q̇_b` of the film force F on the journal.
 //! Dimensionless values use the machined pad clearance Cp: K̄ = K Cp / W, B̄ = B Cp Ω / W,

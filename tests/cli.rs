@@ -110,9 +110,9 @@ fn plot_writes_an_svg() {
 }
 
 #[test]
-fn every_example_runs_and_the_readme_names_it() {
+fn every_example_runs_and_the_guide_names_it() {
     let root = env!("CARGO_MANIFEST_DIR");
-    let readme = std::fs::read_to_string(format!("{root}/README.md")).unwrap();
+    let guide = std::fs::read_to_string(format!("{root}/docs/guide.md")).unwrap();
     let mut names: Vec<String> = std::fs::read_dir(format!("{root}/examples"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -124,7 +124,7 @@ fn every_example_runs_and_the_readme_names_it() {
         let (code, _, err) = tiltpad(&["coefficients", &format!("examples/{name}")]);
         assert_eq!(code, 0, "{name}: {err}");
         assert!(!err.contains("warning"), "{name}: {err}");
-        assert!(readme.contains(&format!("`{name}`")), "the README's example list does not name {name}");
+        assert!(guide.contains(&format!("`{name}`")), "docs/guide.md's example list does not name {name}");
     }
 }
 

@@ -1,7 +1,7 @@
 //! Thermohydrodynamics (THD): the film temperature along each pad, the viscosity it gives, and
 //! the bearing's equilibrium at the converged temperature field.
 //!
-//! The model, stated in the README:
+//! The model, stated in docs/theory.md:
 //!
 //! - **Adiabatic, bulk**: the film carries away all the heat it makes (no conduction into pads or
 //!   journal); the temperature is averaged across the film and along the axis, so it varies along
