@@ -1,8 +1,11 @@
 //! The bearing definition file (JSON, SI units) and its validation.
 //!
-//! The file format is a contract shared by the CLI, scripts, tests and the FMU; see the README.
+//! The file format is a contract shared by the CLI, scripts, tests and the FMU; every field is
+//! listed in docs/guide.md and docs/reference.md, generated from [`fields::FIELDS`].
 //! Unknown keys are rejected, and every value outside the model's range is reported with the
 //! field's path, the value and the allowed range.
+
+pub mod fields;
 
 use serde::Deserialize;
 use std::f64::consts::PI;
@@ -421,7 +424,7 @@ impl BearingConfig {
                 serde_json::error::Category::Syntax | serde_json::error::Category::Eof => InputError::new(
                     "",
                     format!("not valid JSON ({msg})"),
-                    "a bearing definition in JSON (see the README)",
+                    "a bearing definition in JSON (see docs/guide.md)",
                 ),
                 _ => {
                     let hint = if path == "pads" {
@@ -430,7 +433,7 @@ impl BearingConfig {
                     } else if path.ends_with("load") {
                         "a number (N along +X) or [Wx, Wy]"
                     } else {
-                        "a valid bearing definition (see the README)"
+                        "a valid bearing definition (see docs/guide.md)"
                     };
                     let field = if path == "." { "(file)".to_string() } else { path };
                     InputError::new(field, msg, hint)
