@@ -16,6 +16,17 @@
 //!   criterion 41.2 √(R/Cp) is flagged; the Ng–Pan–Elrod bulk-flow factors are used in the
 //!   literature for local film Reynolds numbers up to about 1e4 (e.g. Taniguchi et al., J.
 //!   Tribology 112, 1990), and above 1e5 they are an extrapolation (tiltpad's choice of bound).
+//! - **Viscosity**: above 1 Pa s. The heaviest industrial oil grade, ISO VG 1500 (ISO 3448:
+//!   1350–1650 mm²/s at 40 °C), is about 1.3 Pa s at 40 °C and far less at bearing temperatures;
+//!   turbine and compressor bearings run on ISO VG 32–68 (0.02–0.06 Pa s at 40 °C). A value of
+//!   tens is a viscosity in centipoise (mPa s) where the file takes Pa s: 30 cP is 0.03 Pa s.
+//! - **Pad arc**: below 10°. The pitch of 16 pads, the most tiltpad takes, is 22.5°, and pads
+//!   cover most of their pitch; an arc of a few degrees is an arc in radians where the file takes
+//!   degrees (a 60° pad is 1.047 rad).
+//! - **Unbalance**: the mass-centre eccentricity e = U / M times the speed above 0.63 m/s, the
+//!   balance quality grade G 630 of ISO 21940-11 (a hundred times the G 6.3 of ordinary machine
+//!   rotors; turbomachinery is balanced to G 2.5 or finer). An unbalance U is mass times radius in
+//!   kg m (10 g at 0.1 m is 1e-3 kg m); a mass in kg given for it gives a grade of thousands.
 
 use crate::equilibrium::Equilibrium;
 use crate::geometry::Bearing;
@@ -30,6 +41,48 @@ pub const MAX_PRESSURE: f64 = 20.7e6;
 
 /// Local film Reynolds number above which the Ng–Pan–Elrod fit is an extrapolation (module docs).
 pub const MAX_TURBULENT_REYNOLDS: f64 = 1e5;
+
+/// The Sommerfeld numbers of working bearings (a design-chart range: Raimondi and Boyd's
+/// charts span 1e-3 to about 10).
+pub const SOMMERFELD_RANGE: (f64, f64) = (1e-3, 50.0);
+
+/// Viscosity [Pa s] above which no oil is (module docs).
+pub const MAX_VISCOSITY: f64 = 1.0;
+
+/// Pad arc [degrees] below which no pad is (module docs).
+pub const MIN_ARC_DEG: f64 = 10.0;
+
+/// Balance quality grade G = e Ω [m/s] above which an unbalance is not a rotor's (module docs).
+pub const MAX_BALANCE_GRADE: f64 = 0.63;
+
+/// The warning for an unbalance `unbalance` [kg m] named `field` (as the user gave it: the
+/// file's `rotor.unbalance`, `--unbalance`, the FMU's `unbalance`) on a rotor whose unbalanced
+/// mass is `mass` [kg] (the disk of a Jeffcott rotor, the rigid rotor's mass) at speeds up to
+/// `omega` [rad/s].
+pub fn unbalance(field: &str, unbalance: f64, mass: f64, omega: f64) -> Option<String> {
+    let grade = unbalance / mass * omega.abs();
+    (mass > 0.0 && grade > MAX_BALANCE_GRADE).then(|| {
+        format!(
+            "{field} = {} kg m on {} kg at {:.0} rpm is balance grade G {:.0} (e = U/M = {} mm), above G 630 of ISO 21940-11: \
+             the unbalance is mass times radius in kg m (10 g at 0.1 m is 1e-3 kg m), not a mass in kg",
+            sig(unbalance),
+            sig(mass),
+            omega.abs() * 30.0 / std::f64::consts::PI,
+            grade * 1e3,
+            sig(unbalance / mass * 1e3)
+        )
+    })
+}
+
+/// [`unbalance`] for a rotor: its unbalance on the mass that carries it.
+pub fn rotor(field: &str, rotor: &crate::dynamics::rotor::Rotor, omega: f64) -> Option<String> {
+    use crate::dynamics::rotor::RotorKind;
+    let mass = match rotor.kind {
+        RotorKind::Rigid { mass } => mass,
+        RotorKind::Jeffcott { disk_mass, .. } => disk_mass,
+    };
+    unbalance(field, rotor.unbalance, mass, omega)
+}
 
 /// Warnings for a bearing, and for an operating point when its equilibrium is given.
 pub fn check(b: &Bearing, eq: Option<&Equilibrium>) -> Vec<String> {
@@ -53,12 +106,35 @@ pub fn check(b: &Bearing, eq: Option<&Equilibrium>) -> Vec<String> {
             sig(c_over_r)
         ));
     }
+    if b.thermal.is_none() && b.viscosity > MAX_VISCOSITY {
+        w.push(format!(
+            "lubricant.viscosity = {} Pa s is above the {MAX_VISCOSITY} Pa s of the heaviest oils (ISO VG 1500 at 40 C): \
+             the file takes Pa s, not cP (30 cP is 0.03 Pa s)",
+            sig(b.viscosity)
+        ));
+    }
+    let short: Vec<(usize, f64)> = (b.pads.iter().enumerate())
+        .map(|(k, pad)| (k + 1, pad.arc.to_degrees()))
+        .filter(|&(_, arc)| arc < MIN_ARC_DEG)
+        .collect();
+    if let Some(&(_, arc)) = short.first() {
+        let which = if short.len() == b.pads.len() {
+            "every pad".to_string()
+        } else {
+            format!("pad {}", short.iter().map(|(k, _)| k.to_string()).collect::<Vec<_>>().join(", "))
+        };
+        let radians = if arc <= std::f64::consts::TAU { " (in radians? a 60 degree pad is 1.047 rad)" } else { "" };
+        w.push(format!(
+            "{which} has an arc of {} degrees, below the {MIN_ARC_DEG} degrees of any built pad: arc_deg takes degrees{radians}",
+            sig(arc)
+        ));
+    }
     let Some(eq) = eq else { return w };
     let omega = eq.omega;
     let load = eq.load[0].hypot(eq.load[1]);
     if load > 0.0 {
         let s = b.sommerfeld(omega, load);
-        if !(1e-3..=50.0).contains(&s) {
+        if !(SOMMERFELD_RANGE.0..=SOMMERFELD_RANGE.1).contains(&s) {
             w.push(format!("Sommerfeld number S = {} is outside 1e-3 to 50, the range of working bearings", sig(s)));
         }
     }
@@ -114,5 +190,55 @@ fn sig(v: f64) -> String {
     } else {
         let decimals = (2 - v.abs().max(1e-300).log10().floor() as i32).clamp(0, 6) as usize;
         format!("{v:.decimals$}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::BearingConfig;
+
+    /// The five-pad example with `edit` applied to its JSON.
+    fn bearing(edit: impl FnOnce(&mut serde_json::Value)) -> Bearing {
+        let text = include_str!("../examples/five-pad-lbp.json");
+        let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+        edit(&mut v);
+        BearingConfig::from_json(&v.to_string()).unwrap().validate().unwrap()
+    }
+
+    #[test]
+    fn the_shipped_bearing_is_plausible() {
+        assert!(check(&bearing(|_| {}), None).is_empty());
+    }
+
+    #[test]
+    fn a_viscosity_in_centipoise_is_named() {
+        let w = check(&bearing(|v| v["lubricant"]["viscosity"] = 30.0.into()), None);
+        assert!(w.iter().any(|m| m.starts_with("lubricant.viscosity = 30") && m.contains("cP")), "{w:?}");
+        // ISO VG 680 at 40 C (about 0.6 Pa s) is heavy but real.
+        assert!(check(&bearing(|v| v["lubricant"]["viscosity"] = 0.6.into()), None).is_empty());
+    }
+
+    #[test]
+    fn an_arc_in_radians_is_named() {
+        let w = check(&bearing(|v| v["pads"]["arc_deg"] = 1.0.into()), None);
+        assert_eq!(w.len(), 1, "one warning for the set, not one per pad: {w:?}");
+        assert!(w[0].contains("every pad") && w[0].contains("radians") && w[0].contains("arc_deg"), "{w:?}");
+        // A 20-degree pad of a 16-pad bearing is short but real.
+        assert!(check(&bearing(|v| v["pads"]["arc_deg"] = 20.0.into()), None).is_empty());
+    }
+
+    #[test]
+    fn an_unbalance_in_kilograms_is_named() {
+        let omega = 7000.0 * std::f64::consts::PI / 30.0;
+        // 0.5 "kg" on 50 kg: e = 10 mm, G = 7330 mm/s.
+        let w = unbalance("rotor.unbalance", 0.5, 50.0, omega).expect("a warning");
+        assert!(w.starts_with("rotor.unbalance = 0.5") && w.contains("kg m") && w.contains("G 630"), "{w}");
+        // 1e-4 kg m on 50 kg: e = 2 um, G 1.5: a balanced rotor.
+        assert_eq!(unbalance("rotor.unbalance", 1e-4, 50.0, omega), None);
+        // Either side of G 630.
+        let at_limit = MAX_BALANCE_GRADE * 50.0 / omega;
+        assert_eq!(unbalance("u", at_limit * 0.99, 50.0, omega), None);
+        assert!(unbalance("u", at_limit * 1.01, 50.0, omega).is_some());
     }
 }

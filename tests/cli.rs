@@ -641,3 +641,29 @@ fn the_unbalance_response_equals_the_kc_time_domain() {
     let dphase = |a: f64, b: f64| ((a - b + 180.0).rem_euclid(360.0) - 180.0).abs();
     assert!(dphase(lag_x, amp("x_lag_deg")) < 0.075 && dphase(lag_y, amp("y_lag_deg")) < 0.075);
 }
+
+#[test]
+fn a_load_the_film_cannot_carry_says_so_with_the_value() {
+    // 1e8 N on the five-pad bearing at 7000 rpm: Sommerfeld number 1e-5, a hundredth of the
+    // smallest of working bearings; the pads find no moment balance.
+    let (code, _, err) = tiltpad(&["coefficients", FIVE, "--load", "1e8"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("the load of 1.0000e8 N exceeds what the film can carry at 7000 rpm"), "{err}");
+    assert!(!err.contains("0 iterations"), "{err}");
+}
+
+#[test]
+fn an_unbalance_of_kilograms_is_warned_about_where_it_enters() {
+    let csv = std::env::temp_dir().join(format!("tiltpad-unbalance-kg-{}.csv", std::process::id()));
+    let (code, _, err) =
+        tiltpad(&["simulate", FIVE, "--duration", "1e-4", "--unbalance", "0.5", "--output", csv.to_str().unwrap()]);
+    std::fs::remove_file(&csv).ok();
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning: --unbalance = 0.5") && err.contains("kg m"), "{err}");
+    let (code, _, err) = tiltpad(&["unbalance", FIVE, "--speed-rpm", "3000:7000:3", "--unbalance", "0.5"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning: --unbalance = 0.5"), "{err}");
+    let (_, _, err) = tiltpad(&["unbalance", FIVE, "--speed-rpm", "3000:7000:3", "--unbalance", "1e-4"]);
+    assert!(!err.contains("--unbalance ="), "{err}");
+}
+

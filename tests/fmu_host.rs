@@ -517,3 +517,27 @@ fn logging_follows_logging_on_and_the_categories() {
     assert_eq!(f.step(0.0, 1e-4), OK);
     assert!(f.messages().contains("logCalls: fmi2DoStep"), "{}", f.messages());
 }
+
+#[test]
+fn implausible_parameters_are_logged_as_warnings_at_initialisation() {
+    // A viscosity of cP read as Pa s (within the FMU's bounds: 5 Pa s) and an unbalance of
+    // kilograms taken for kg m: the model runs with them, the log says they are implausible.
+    let u2 = unpack("five-pad-lbp.json", "journal", 2);
+    let f = Fmu2::new(&u2);
+    let debug: Symbol<unsafe extern "C" fn(*mut c_void, c_int, usize, *const *const c_char) -> c_int> =
+        f.sym("fmi2SetDebugLogging");
+    assert_eq!(unsafe { debug(f.c, 1, 0, std::ptr::null()) }, OK);
+    assert_eq!(f.set("viscosity", 5.0), OK);
+    assert_eq!(f.set("unbalance", 0.5), OK);
+    f.init();
+    let log = f.messages();
+    let warnings: Vec<&str> = log.lines().filter(|l| l.contains("implausible input")).collect();
+    assert!(warnings.iter().any(|w| w.contains("viscosity") && w.contains("cP")), "{log}");
+    assert!(warnings.iter().any(|w| w.contains("unbalance") && w.contains("kg m")), "{log}");
+
+    // The file's own values are plausible: no such warning.
+    let g = Fmu2::new(&u2);
+    assert_eq!(unsafe { debug(g.c, 1, 0, std::ptr::null()) }, OK);
+    g.init();
+    assert!(!g.messages().contains("implausible"), "{}", g.messages());
+}

@@ -275,6 +275,9 @@ impl Instance {
         if !self.allowed(func, &[Phase::Initialization]) {
             return Status::Error;
         }
+        let journal_fmu = self.model.setup.coupling == crate::variables::Coupling::Journal;
+        let (unbalance, journal_mass, speed) =
+            (self.model.params.unbalance, self.model.params.journal_mass, self.model.inputs.speed);
         match self.model.simulation() {
             Ok(sim) => {
                 let eq = sim.equilibrium();
@@ -285,8 +288,17 @@ impl Instance {
                     eq.attitude_angle().to_degrees(),
                     eq.iterations
                 );
+                // The CLI's plausibility warnings, with the parameters the host set (viscosity,
+                // unbalance on the journal mass): values the model runs with but no bearing has.
+                let mut implausible = tiltpad::plausibility::check(sim.bearing(), Some(eq));
+                if journal_fmu {
+                    implausible.extend(tiltpad::plausibility::unbalance("unbalance", unbalance, journal_mass, speed));
+                }
                 self.model.started = true;
                 self.event(&msg);
+                for w in &implausible {
+                    self.warning(&format!("{func}: implausible input: {w}"));
+                }
                 self.phase = Phase::Stepping;
                 Status::Ok
             }

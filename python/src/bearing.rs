@@ -219,6 +219,22 @@ impl NativeBearing {
         Ok(out)
     }
 
+    /// The plausibility warning of an unbalance of `unbalance` kg m on the rotor
+    /// `unbalance_response` takes (the file's, or `rotor` / `mass`) up to the fastest of
+    /// `speeds_rpm`: a mass in kg given for kg m (`tiltpad::plausibility::unbalance`).
+    #[pyo3(signature = (speeds_rpm, unbalance, rotor=None, mass=None))]
+    fn unbalance_warnings(
+        &self,
+        speeds_rpm: Vec<f64>,
+        unbalance: f64,
+        rotor: Option<&str>,
+        mass: Option<f64>,
+    ) -> PyResult<Vec<String>> {
+        let rotor = convert::rotor(&self.cfg, rotor, mass, Some(unbalance), None)?;
+        let top = speeds_rpm.iter().copied().filter(|s| s.is_finite()).fold(0.0, f64::max);
+        Ok(tiltpad::plausibility::rotor("unbalance", &rotor, rpm_to_rad_s(top)).into_iter().collect())
+    }
+
     /// Steady synchronous unbalance response of the journal of a rigid rotor at each speed:
     /// complex amplitudes (x, y) [m] for the unbalance force m e Ω² along +X at φ = 0, with the
     /// linear model `model` at each speed's own equilibrium. Returns (re_x, im_x, re_y, im_y) per
@@ -302,6 +318,7 @@ impl NativeBearing {
         let b = &self.bearing;
         let (op, eq) = (&p.op, &p.eq);
         let w = op.load_magnitude();
+        let out_warnings = tiltpad::plausibility::check(b, Some(eq));
         let operating = PyDict::new(py);
         operating.set_item("speed_rpm", p.speed_rpm)?;
         operating.set_item("load", op.load)?;
@@ -372,6 +389,8 @@ impl NativeBearing {
         out.set_item("equilibrium", e)?;
         out.set_item("coefficients", c)?;
         out.set_item("omega", rpm_to_rad_s(p.speed_rpm))?;
+        // The CLI's plausibility warnings at this operating point (its JSON `warnings`).
+        out.set_item("warnings", out_warnings)?;
         Ok(out)
     }
 }

@@ -17,6 +17,8 @@ use crate::{SimulationStopped, compute, guard, input_error};
 #[pyclass(module = "tiltpad._native")]
 pub struct NativeSimulation {
     sim: Simulation,
+    /// Plausibility warnings of the rotor it was made with (an unbalance in kg, ...).
+    warnings: Vec<String>,
 }
 
 fn sim_error(e: SimError) -> PyErr {
@@ -126,13 +128,23 @@ impl NativeSimulation {
             harmonics: harmonics(forces)?,
         };
         let b = bearing.bearing.clone();
+        let mut warnings = Vec::new();
         let sim = if element {
             compute(py, move || Simulation::bearing_element(b, kind, inputs, settings).map_err(sim_error))?
         } else {
             let rotor = convert::rotor(cfg, rotor, mass, unbalance, cross_coupling)?;
+            let field = if unbalance.is_some() { "unbalance" } else { "rotor.unbalance" };
+            // The fastest speed of the profile's points (a constant speed: that one).
+            let top = inputs.speed.max_until(0.0);
+            warnings.extend(tiltpad::plausibility::rotor(field, &rotor, top));
             compute(py, move || Simulation::new(b, rotor, kind, inputs, settings).map_err(sim_error))?
         };
-        Ok(NativeSimulation { sim })
+        Ok(NativeSimulation { sim, warnings })
+    }
+
+    /// The plausibility warnings of the rotor (the CLI's, as messages).
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
     }
 
     /// Advance exactly `dt` seconds (GIL released).

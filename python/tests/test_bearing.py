@@ -136,8 +136,11 @@ def test_argument_errors_name_the_argument():
 
 def test_a_load_the_film_cannot_carry_is_a_solve_error():
     b = tiltpad.Bearing.from_file(example("five-pad-lbp.json"))
-    with pytest.raises(tiltpad.SolveError):
+    with pytest.raises(tiltpad.SolveError) as e:
         b.coefficients([1.0], speed_rpm=10, load=5e6)
+    # The reason and the value, not the solver's iteration count.
+    assert "the load of 5.0000e6 N exceeds what the film can carry at 10 rpm" in str(e.value)
+    assert "iterations" not in str(e.value)
 
 
 def test_the_gil_is_released_while_the_core_computes():

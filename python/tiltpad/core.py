@@ -39,13 +39,21 @@ def _rotor_json(rotor: Mapping[str, Any] | None) -> str | None:
 
 class PlausibilityWarning(UserWarning):
     """A value the model accepts but that no bearing of this kind has (millimetres taken for
-    metres, a viscosity in cP, ...): the CLI's plausibility warnings, with their limits and
-    sources in the core (``src/plausibility.rs``)."""
+    metres, a viscosity in cP, an arc in radians, an unbalance in kg instead of kg m, a
+    Sommerfeld number no bearing runs at, ...): the CLI's plausibility warnings, with their
+    limits and sources in the core (``src/plausibility.rs``). They are also kept on the result
+    (``.warnings``)."""
 
 
-def _warn_implausible(native) -> None:
-    for message in native.warnings():
-        warnings.warn(message, PlausibilityWarning, stacklevel=3)
+def _warn_all(messages, stacklevel: int = 3) -> tuple[str, ...]:
+    """Issue each message as a :class:`PlausibilityWarning` and return them as a tuple."""
+    for message in messages:
+        warnings.warn(message, PlausibilityWarning, stacklevel=stacklevel)
+    return tuple(messages)
+
+
+def _warn_implausible(native) -> tuple[str, ...]:
+    return _warn_all(native.warnings(), stacklevel=4)
 
 
 class Bearing:
@@ -57,10 +65,11 @@ class Bearing:
     ``invalid `pads.preload` = 1.5: allowed [0, 1)``.
 
     The definition is kept (:attr:`definition`, a deep copy) so that variants can be made with
-    :meth:`with_changes`.
+    :meth:`with_changes`. :attr:`warnings` holds the plausibility warnings of the definition
+    (each also issued as a :class:`PlausibilityWarning` when the bearing is made).
     """
 
-    __slots__ = ("_native", "_definition", "_source")
+    __slots__ = ("_native", "_definition", "_source", "warnings")
 
     def __init__(self, definition: Mapping[str, Any] | str):
         if isinstance(definition, str):
@@ -77,7 +86,7 @@ class Bearing:
         self._native = _native.NativeBearing(text)
         self._definition = parsed if parsed is not None else json.loads(text)
         self._source = None
-        _warn_implausible(self._native)
+        self.warnings = _warn_implausible(self._native)
 
     @classmethod
     def from_file(cls, path: str | os.PathLike) -> "Bearing":
@@ -87,7 +96,7 @@ class Bearing:
         with open(path, encoding="utf-8") as f:
             self._definition = json.load(f)
         self._source = os.fspath(path)
-        _warn_implausible(self._native)
+        self.warnings = _warn_implausible(self._native)
         return self
 
     # --- the bearing ------------------------------------------------------------------------
@@ -158,7 +167,9 @@ class Bearing:
         """The static equilibrium: journal position, per-pad tilt, pivot deflection, film,
         pressure, load, power and flows. ``speed_rpm`` defaults to the file's, ``load`` to the
         file's; a number acts along the file's load direction (as ``--load``), or give [Wx, Wy]."""
-        return self.coefficients([], speed_rpm=speed_rpm, load=load).equilibrium
+        p = self._native.point([], speed_rpm, load)
+        _warn_all([w for w in p["warnings"] if w not in self.warnings])
+        return Equilibrium._of(p)
 
     def coefficients(
         self,
@@ -175,6 +186,9 @@ class Bearing:
         """
         ratios = [float(r) for r in np.atleast_1d(np.asarray(list(frequency_ratios), dtype=float))]
         p = self._native.point(ratios, speed_rpm, load)
+        # The bearing's own warnings were issued when it was made; here those of the operating
+        # point (Sommerfeld number, minimum film, pressure, Reynolds number). All are on the result.
+        _warn_all([w for w in p["warnings"] if w not in self.warnings])
         return Coefficients._of(p)
 
     def modes(self, speed_rpm=None, load=None, rotor=None, mass=None, cross_coupling=None) -> list[dict]:
@@ -193,6 +207,7 @@ class Bearing:
         """Steady unbalance response of a rigid rotor's journal at each speed (linear model
         ``"kc"`` or ``"synchronous"`` at that speed's equilibrium): complex amplitudes, shape
         (n, 2), of x and y [m] for the force m e Ω² (cos Ωt, sin Ωt)."""
+        _warn_all(self._native.unbalance_warnings([float(s) for s in speeds_rpm], float(unbalance), _rotor_json(rotor), mass))
         r = np.array(
             self._native.unbalance_response([float(s) for s in speeds_rpm], float(unbalance), model, load, _rotor_json(rotor), mass)
         )
@@ -230,6 +245,8 @@ class Equilibrium:
     pad_damping: np.ndarray
     pads: list = field(repr=False)
     thermal_iterations: int | None = None
+    #: The plausibility warnings of the bearing at this operating point (the CLI JSON's ``warnings``).
+    warnings: tuple = ()
 
     @staticmethod
     def _of(p: dict) -> "Equilibrium":
@@ -257,6 +274,7 @@ class Equilibrium:
             pad_damping=np.array([q["damping"] for q in pads]).reshape(-1, 4, 4),
             pads=pads,
             thermal_iterations=e["thermal_iterations"],
+            warnings=tuple(p["warnings"]),
         )
 
 
@@ -277,6 +295,8 @@ class Coefficients:
     load: np.ndarray
     sommerfeld: float | None
     reynolds_number: float
+    #: The plausibility warnings of the bearing at this operating point (the CLI JSON's ``warnings``).
+    warnings: tuple = ()
 
     @property
     def whirl(self) -> np.ndarray:
@@ -298,6 +318,7 @@ class Coefficients:
             load=np.array(op["load"]),
             sommerfeld=op["sommerfeld"],
             reynolds_number=op["reynolds_number"],
+            warnings=tuple(p["warnings"]),
         )
 
 
@@ -380,6 +401,9 @@ class Simulation:
             cross_coupling, _forces(forces), None if external is None else [float(v) for v in external],
             rtol, integrator, _element,
         )
+        #: Plausibility warnings of the bearing and the rotor (an unbalance in kg, ...), each
+        #: also issued as a PlausibilityWarning (the rotor's here, the bearing's when it was made).
+        self.warnings = bearing.warnings + _warn_all(self._sim.warnings(), stacklevel=3)
 
     @classmethod
     def bearing_element(cls, bearing: Bearing, model: str = "nonlinear", speed_rpm=None, speed_profile=None,
@@ -454,7 +478,7 @@ class Simulation:
         raw, n, stop = self._sim.run(float(duration), float(output_interval))
         cols = self._sim.columns
         data = np.frombuffer(raw, dtype=np.float64).reshape(n, len(cols)).copy()
-        result = SimulationResult(cols, data, self._sim.pad_count, None if stop is None else stop[0])
+        result = SimulationResult(cols, data, self._sim.pad_count, None if stop is None else stop[0], self.warnings)
         if stop is not None:
             err = _native.SimulationStopped(stop[0])
             err.time = stop[1]
@@ -471,8 +495,11 @@ class SimulationResult:
     None); ``result.data`` all columns (rows, n_columns) in the order of ``result.columns``.
     """
 
-    def __init__(self, columns: list[str], data: np.ndarray, pads: int, stopped: str | None = None):
+    def __init__(self, columns: list[str], data: np.ndarray, pads: int, stopped: str | None = None,
+                 warnings: tuple = ()):
         self.columns = list(columns)
+        #: The plausibility warnings of the bearing and rotor the run was made with.
+        self.warnings = tuple(warnings)
         self.data = data
         self.pad_count = pads
         self.stopped = stopped

@@ -147,7 +147,10 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     let kind = ModelKind::from(a.model);
     let n_pads = s.bearing.pads.len();
     let has_disk = s.rotor.has_disk();
-    print_warnings(&plausibility::check(&s.bearing, None));
+    let mut warnings = plausibility::check(&s.bearing, None);
+    let unbalance_field = if a.unbalance.is_some() { "--unbalance" } else { "rotor.unbalance" };
+    warnings.extend(plausibility::rotor(unbalance_field, &s.rotor, speed.max_until(a.duration)));
+    print_warnings(&warnings);
     let mut settings = Settings::default();
     settings.tolerances.rtol = a.rtol;
     settings.integrator = a.integrator.into();

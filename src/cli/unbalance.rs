@@ -111,6 +111,9 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     };
     let mut rows = Vec::with_capacity(speeds.len());
     let mut warnings = Vec::new();
+    let unbalance_field = if a.unbalance.is_some() { "--unbalance" } else { "rotor.unbalance" };
+    let top_speed = speeds.iter().copied().fold(0.0, f64::max);
+    warnings.extend(plausibility::rotor(unbalance_field, &s.rotor, rpm_to_rad_s(top_speed)));
     for &rpm in &speeds {
         let op = OperatingPoint::new(rpm, s.load)?;
         let mut model = BearingModel::new(s.bearing.clone());
