@@ -101,3 +101,58 @@ def test_bad_tolerances_are_named(bearing):
     with pytest.raises(ValueError) as info:
         ensemble.monte_carlo(bearing, {"pads.preload": "wide"}, 3, seed=1, workers=1)
     assert info.value.field == "tolerances.pads.preload"
+
+
+def _run_script(tmp_path, body: str):
+    """Run `body` as a script of its own (spawned workers re-import a script, not pytest)."""
+    import subprocess
+    import sys
+    import textwrap
+
+    script = tmp_path / "ensemble_script.py"
+    script.write_text(textwrap.dedent(body).format(example=str(example("five-pad-jeffcott.json"))))
+    return subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300,
+                          cwd=tmp_path)
+
+
+UNGUARDED = """
+import tiltpad
+from tiltpad import ensemble
+b = tiltpad.Bearing.from_file({example!r})
+ensemble.monte_carlo(b, {{"speed_rpm": {{"dist": "uniform", "low": 6000, "high": 8000}}}}, 4, seed=1, workers=2)
+"""
+
+
+def test_a_script_without_the_main_guard_gets_a_clear_error_not_a_broken_pool(tmp_path):
+    r = _run_script(tmp_path, UNGUARDED)
+    assert r.returncode != 0
+    last = r.stderr.strip().splitlines()[-1]
+    assert last.startswith("RuntimeError:") and 'if __name__ == "__main__":' in last and "workers=1" in last, r.stderr
+    assert "BrokenProcessPool" not in r.stderr, r.stderr
+
+
+def test_a_guard_elsewhere_in_the_script_is_caught_in_the_workers(tmp_path):
+    # The script has a guard, but the call is outside it: the workers, importing the script,
+    # meet the call while they start; the caller gets the reason instead of a bare broken pool.
+    r = _run_script(tmp_path, UNGUARDED + '\nif __name__ == "__main__":\n    pass\n')
+    assert r.returncode != 0
+    last = r.stderr.strip().splitlines()[-1]
+    assert last.startswith("RuntimeError: the local worker processes died"), r.stderr
+    assert 'if __name__ == "__main__":' in last, r.stderr
+
+
+def test_the_guarded_script_runs_in_processes(tmp_path):
+    r = _run_script(tmp_path, """
+import numpy as np
+import tiltpad
+from tiltpad import ensemble
+
+if __name__ == "__main__":
+    b = tiltpad.Bearing.from_file({example!r})
+    t = {{"speed_rpm": {{"dist": "uniform", "low": 6000, "high": 8000}}}}
+    r = ensemble.monte_carlo(b, t, 4, seed=1, workers=2)
+    s = ensemble.monte_carlo(b, t, 4, seed=1, workers=1)
+    assert all(np.array_equal(r.outputs[k], s.outputs[k], equal_nan=True) for k in r.outputs)
+    print("ok")
+""")
+    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr

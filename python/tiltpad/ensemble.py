@@ -20,13 +20,15 @@ from __future__ import annotations
 
 import math
 import os
+import re
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
 from . import _native
-from .core import Bearing, modes
+from .core import Bearing, PlausibilityWarning, modes
 
 #: Parameters that are operating conditions, not fields of the bearing definition.
 OPERATING = ("speed_rpm", "load")
@@ -116,6 +118,14 @@ class Settings:
 
 
 def _evaluate(definition: dict, params: dict[str, float], s: Settings) -> tuple[np.ndarray, str | None]:
+    # A sample's plausibility warnings are not issued: the ensemble explores values on purpose,
+    # and a thousand samples would repeat them a thousand times (each one's outputs say it).
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PlausibilityWarning)
+        return _evaluate_quietly(definition, params, s)
+
+
+def _evaluate_quietly(definition: dict, params: dict[str, float], s: Settings) -> tuple[np.ndarray, str | None]:
     out = np.full(len(OUTPUTS), np.nan)
     try:
         b = Bearing(definition).with_changes(**{k: v for k, v in params.items() if k not in OPERATING})
@@ -217,6 +227,40 @@ class EnsembleResult:
         plt.close(fig)
 
 
+def _guard_message(n_workers: int) -> str:
+    return (
+        f"tiltpad.ensemble.monte_carlo runs its samples in {n_workers} spawned processes, and each of them "
+        "imports the main script again: a script that calls monte_carlo at its top level must call it under "
+        "`if __name__ == \"__main__\":` (python/README.md, Ensembles), or pass workers=1 to run in this process"
+    )
+
+
+def _check_main_guard(n_workers: int) -> None:
+    """Refuse, with the reason, to start worker processes where they could only die.
+
+    A spawned worker imports the main script as ``__mp_main__``; unguarded top-level code calls
+    monte_carlo again in the worker while it is still starting (multiprocessing marks that
+    phase with ``current_process()._inheriting``), which would kill it and leave the caller with
+    a bare ``BrokenProcessPool``. In the caller: a main script (a file, not an interactive
+    session) whose source has no ``__name__ == "__main__"`` test cannot have the guard."""
+    import multiprocessing
+    import sys
+
+    if getattr(multiprocessing.current_process(), "_inheriting", False):
+        raise RuntimeError(_guard_message(n_workers))
+    main = sys.modules.get("__main__")
+    path = getattr(main, "__file__", None)
+    if not path or not str(path).endswith(".py") or not os.path.isfile(path):
+        return
+    try:
+        with open(path, encoding="utf-8") as f:
+            source = f.read()
+    except (OSError, UnicodeDecodeError):
+        return
+    if not re.search(r"__name__\s*==\s*['\"]__main__['\"]|['\"]__main__['\"]\s*==\s*__name__", source):
+        raise RuntimeError(f"{path} has no `if __name__ == \"__main__\":` guard. {_guard_message(n_workers)}")
+
+
 def monte_carlo(bearing: Bearing, tolerances: Mapping[str, Any], samples: int, seed: int, client=None, *,
                 whirl_ratio: float = 1.0, rotor: Mapping | None = None, run_up: Mapping | None = None,
                 workers: int | None = None, batch: int | None = None) -> EnsembleResult:
@@ -265,12 +309,17 @@ def monte_carlo(bearing: Bearing, tolerances: Mapping[str, Any], samples: int, s
         parts = [_evaluate_batch(definition, names, c, s) for c in chunks]
     else:
         from concurrent.futures import ProcessPoolExecutor
+        from concurrent.futures.process import BrokenProcessPool
         import multiprocessing
 
+        _check_main_guard(n_workers)
         # "spawn": a fresh interpreter per worker (fork would copy a host's threads and locks).
-        with ProcessPoolExecutor(max_workers=n_workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-            parts = list(pool.map(_evaluate_batch, [definition] * len(chunks), [names] * len(chunks), chunks,
-                                  [s] * len(chunks)))
+        try:
+            with ProcessPoolExecutor(max_workers=n_workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+                parts = list(pool.map(_evaluate_batch, [definition] * len(chunks), [names] * len(chunks), chunks,
+                                      [s] * len(chunks)))
+        except BrokenProcessPool as e:
+            raise RuntimeError(f"the local worker processes died ({e}). {_guard_message(n_workers)}") from e
     values = np.vstack([p[0] for p in parts]) if parts else np.zeros((0, len(OUTPUTS)))
     errors = [e for p in parts for e in p[1]]
     return EnsembleResult(samples=table, outputs={k: values[:, i] for i, k in enumerate(OUTPUTS)}, errors=errors,
