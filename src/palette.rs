@@ -38,3 +38,25 @@ pub fn pad_colour(k: usize) -> [u8; 3] {
     ];
     PADS[k % PADS.len()]
 }
+
+/// RGB of the rotor stations in the time plots: the journal and the disk of a Jeffcott rotor
+/// (Okabe & Ito's blue and vermillion). Axes are told apart by the line (x solid, y dashed), so
+/// that a colour means the same station in every panel.
+pub const JOURNAL: [u8; 3] = [0, 114, 178];
+pub const DISK: [u8; 3] = [213, 94, 0];
+
+/// RGB of the coefficient terms xx, xy, yx, yy in the coefficient plots (Okabe & Ito's blue,
+/// reddish purple, sky blue and vermillion: the direct terms the two strongest).
+pub const TERMS: [[u8; 3]; 4] = [[0, 114, 178], [204, 121, 167], [86, 180, 233], [213, 94, 0]];
+
+/// Neutral ink: axes, frames, the minimum film and reference lines.
+pub const INK: [u8; 3] = [0, 0, 0];
+
+/// Every colour an SVG plot of the command line may use (the tests hold the plots to it),
+/// besides the white page.
+pub fn svg_colours() -> Vec<[u8; 3]> {
+    let mut c = vec![JOURNAL, DISK, INK];
+    c.extend(TERMS);
+    c.extend([ModelKind::Nonlinear, ModelKind::Kc, ModelKind::Synchronous].map(model_colour));
+    c
+}

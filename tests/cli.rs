@@ -470,7 +470,7 @@ fn simulate_plots_the_orbit_and_a_run_up_bode_plot() {
     ]);
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&svg).unwrap();
-    for needle in ["orbit about the static equilibrium", "1x amplitude of the disk", "1x phase lag", "disk"] {
+    for needle in ["orbit about the static equilibrium", "1x amplitude (0-peak) of the disk", "1x phase lag", "disk"] {
         assert!(text.contains(needle), "{needle}");
     }
     // The Jeffcott rotor's CSV carries the disk.
@@ -667,3 +667,45 @@ fn an_unbalance_of_kilograms_is_warned_about_where_it_enters() {
     assert!(!err.contains("--unbalance ="), "{err}");
 }
 
+#[test]
+fn every_plot_draws_in_the_one_palette_and_says_what_it_shows() {
+    let allowed: Vec<String> = tiltpad::palette::svg_colours()
+        .iter()
+        .chain(std::iter::once(&[255, 255, 255]))
+        .map(|c| format!("{:02X}{:02X}{:02X}", c[0], c[1], c[2]))
+        .collect();
+    let dir = std::env::temp_dir().join(format!("tiltpad-palette-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let runs: Vec<Vec<String>> = vec![
+        vec!["coefficients".into(), FIVE.into(), "--plot".into(), svg("ratios.svg")],
+        vec!["sweep".into(), FIVE.into(), "--speed-rpm".into(), "5000:7000:3".into(), "--plot".into(), svg("sweep.svg")],
+        vec!["simulate".into(), FIVE.into(), "--duration".into(), "0.01".into(), "--unbalance".into(), "1e-4".into(),
+             "--output".into(), svg("run.csv"), "--plot".into(), svg("time.svg")],
+        vec!["simulate".into(), "examples/five-pad-jeffcott.json".into(), "--duration".into(), "0.05".into(),
+             "--speed-profile".into(), "0:6000,0.05:7000".into(), "--unbalance".into(), "1e-4".into(),
+             "--output".into(), svg("runup.csv"), "--plot".into(), svg("runup.svg")],
+        vec!["unbalance".into(), "examples/five-pad-jeffcott.json".into(), "--speed-rpm".into(), "3000:9000:5".into(),
+             "--unbalance".into(), "1e-4".into(), "--plot".into(), svg("bode.svg")],
+    ];
+    for args in &runs {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, _, err) = tiltpad(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+    }
+    for name in ["ratios.svg", "sweep.svg", "time.svg", "runup.svg", "bode.svg"] {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        for (i, _) in text.match_indices("=\"#") {
+            let hex = text[i + 3..i + 9].to_ascii_uppercase();
+            assert!(allowed.contains(&hex), "{name}: colour #{hex} is not in tiltpad::palette");
+        }
+    }
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    // The coefficient ratios say what they are ratios of; the amplitudes which amplitude.
+    assert!(read("ratios.svg").contains("at Λ = 1:") && read("ratios.svg").contains("MN/m"));
+    assert!(read("runup.svg").contains("0-peak") && read("bode.svg").contains("0-peak"));
+    // The run-up's 1x panels: one station's colour, x and y by the line (both named).
+    let runup = read("runup.svg");
+    assert!(runup.contains("disk x") && runup.contains("disk y"), "run-up legends name station and axis");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -8,9 +8,18 @@ use std::path::Path;
 use super::coefficients::Point;
 use crate::reduction::BearingCoefficients;
 
-/// One colour per coefficient term xx, xy, yx, yy.
-const TERM_COLOURS: [RGBColor; 4] =
-    [RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(148, 103, 189), RGBColor(214, 39, 40)];
+/// One colour per coefficient term xx, xy, yx, yy (`crate::palette::TERMS`).
+const TERM_COLOURS: [RGBColor; 4] = {
+    let t = crate::palette::TERMS;
+    [rgb(t[0]), rgb(t[1]), rgb(t[2]), rgb(t[3])]
+};
+/// Axes, frames and reference lines.
+const INK: RGBColor = rgb(crate::palette::INK);
+
+/// A palette colour for plotters.
+pub(crate) const fn rgb(c: [u8; 3]) -> RGBColor {
+    RGBColor(c[0], c[1], c[2])
+}
 const TERMS: [&str; 4] = ["xx", "xy", "yx", "yy"];
 
 /// Draw the direct (and significant cross) coefficient ratios against Λ.
@@ -76,15 +85,23 @@ pub fn ratios_svg(
                 .y_label_area_size(55)
                 .build_cartesian_2d(0.0..xmax, (lo - pad)..(hi + pad))?;
             chart.configure_mesh().x_desc("Λ = ω/Ω").y_desc(label).draw()?;
-            chart.draw_series(LineSeries::new(vec![(1.0, lo - pad), (1.0, hi + pad)], BLACK.mix(0.3)))?;
+            chart.draw_series(LineSeries::new(vec![(1.0, lo - pad), (1.0, hi + pad)], INK.mix(0.3)))?;
             for (k, pts) in series {
                 let c = colors[k];
+                // The absolute value at Λ = 1 beside the ratio: what the curve is a ratio to.
+                let at_sync = s[(k / 2, k % 2)];
+                let absolute = if label.starts_with('K') {
+                    format!("{:.4} MN/m", at_sync * 1e-6)
+                } else {
+                    format!("{:.4} kN s/m", at_sync * 1e-3)
+                };
+                let letter = if label.starts_with('K') { "k" } else { "b" };
                 chart
                     .draw_series(LineSeries::new(pts, c.stroke_width(2)))?
-                    .label(format!("{}{}", if label.starts_with('K') { "k" } else { "b" }, names[k]))
+                    .label(format!("{letter}{} (at Λ = 1: {absolute})", names[k]))
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
             }
-            chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+            chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(INK).draw()?;
         }
         root.present()?;
         Ok(())
@@ -184,7 +201,7 @@ pub fn speed_svg(path: &Path, title: &str, points: &[Point]) -> Result<(), Strin
                 .configure_series_labels()
                 .position(SeriesLabelPosition::UpperRight)
                 .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
+                .border_style(INK)
                 .draw()?;
         }
         root.present()?;
@@ -204,8 +221,8 @@ pub fn bode_svg(
 ) -> Result<(), String> {
     type Series<'a> = (&'a str, RGBColor, &'a [(f64, super::unbalance::Response)]);
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
-        let stations: Vec<Series> = std::iter::once(("journal", TERM_COLOURS[0], journal))
-            .chain(disk.map(|d| ("disk", TERM_COLOURS[3], d)))
+        let stations: Vec<Series> = std::iter::once(("journal", rgb(crate::palette::JOURNAL), journal))
+            .chain(disk.map(|d| ("disk", rgb(crate::palette::DISK), d)))
             .collect();
         let height = 300 * (stations.len() as u32 + 1) + 40;
         let root = SVGBackend::new(path, (900, height)).into_drawing_area();
@@ -238,7 +255,7 @@ pub fn bode_svg(
                 hi = lo + 1.0;
             }
             let label = if phase {
-                "phase lag behind the unbalance [deg]".to_string()
+                "phase lag of the 1x response behind the unbalance [deg]".to_string()
             } else {
                 format!("{} amplitude, 0-peak [µm]", shown[0].0)
             };
@@ -283,7 +300,7 @@ pub fn bode_svg(
                 .configure_series_labels()
                 .position(SeriesLabelPosition::UpperRight)
                 .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
+                .border_style(INK)
                 .draw()?;
         }
         root.present()?;

@@ -8,6 +8,7 @@
 //! `x ≈ x̄ + A cos(φ − ψ)`, from the Fourier integrals over that revolution; ψ is the phase lag
 //! behind the unbalance (whose force points along φ, so along cos φ for x and sin φ for y).
 
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -124,8 +125,11 @@ pub struct TimePlot {
     samples: Vec<Sample>,
 }
 
-const JOURNAL: RGBColor = RGBColor(31, 119, 180);
-const DISK: RGBColor = RGBColor(214, 39, 40);
+/// The stations' colours (`crate::palette`): a colour is a station in every panel, the line
+/// (solid x, dashed y) its axis.
+const JOURNAL: RGBColor = super::plot::rgb(crate::palette::JOURNAL);
+const DISK: RGBColor = super::plot::rgb(crate::palette::DISK);
+const INK: RGBColor = super::plot::rgb(crate::palette::INK);
 
 impl TimePlot {
     pub fn new(equilibrium: [f64; 2], run_up: bool) -> Self {
@@ -185,8 +189,8 @@ impl TimePlot {
                 .label("disk")
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], DISK.stroke_width(2)));
         }
-        chart.draw_series(std::iter::once(Circle::new((0.0, 0.0), 3, BLACK.filled())))?;
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+        chart.draw_series(std::iter::once(Circle::new((0.0, 0.0), 3, INK.filled())))?;
+        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(INK).draw()?;
 
         // Displacements against time.
         let t0 = s.first().map_or(0.0, |p| p.time);
@@ -210,24 +214,24 @@ impl TimePlot {
             "time [s]",
             "[µm]",
             (t0, t1),
-            vec![line("min film", BLACK, true, film)],
+            vec![line("min film", INK, true, film)],
         )?;
         if self.run_up {
             let (amp_area, phase_area) = right.split_vertically(220);
             let station = |p: &Sample| if disk { p.disk.unwrap_or(p.journal) } else { p.journal };
             let revs = once_per_rev(s, station);
-            let name = if disk { "disk" } else { "journal" };
+            let (name, colour) = if disk { ("disk", DISK) } else { ("journal", JOURNAL) };
             let (r0, r1) =
                 revs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r.rpm), b.max(r.rpm)));
             let (r0, r1) = if r0 < r1 { (r0, r1) } else { (0.0, 1.0) };
             let amp = |axis: usize| revs.iter().map(|r| (r.rpm, if axis == 0 { r.x.0 } else { r.y.0 } * 1e6)).collect();
             draw_lines(
                 &amp_area,
-                &format!("1x amplitude of the {name} against speed"),
+                &format!("1x amplitude (0-peak) of the {name} against speed"),
                 "speed [rpm]",
                 "[µm]",
                 (r0, r1),
-                vec![line("x", JOURNAL, true, amp(0)), line("y", DISK, true, amp(1))],
+                vec![line(&format!("{name} x"), colour, true, amp(0)), line(&format!("{name} y"), colour, false, amp(1))],
             )?;
             // Lag in [0, 360) deg, as vibration analysers show it (not unwrapped: a drifting
             // phase then shows the free whirl a fast run-up leaves behind, not a fictitious lag).
@@ -240,7 +244,10 @@ impl TimePlot {
                 "speed [rpm]",
                 "[deg]",
                 (r0, r1),
-                vec![line("x", JOURNAL, true, phase(&px)), line("y", DISK, true, phase(&py))],
+                vec![
+                    line(&format!("{name} x"), colour, true, phase(&px)),
+                    line(&format!("{name} y"), colour, false, phase(&py)),
+                ],
             )?;
         } else {
             let force = vec![
@@ -326,14 +333,15 @@ fn draw_lines(
             chart
                 .draw_series(DashedLineSeries::new(pts, 5, 3, c.stroke_width(1)))?
                 .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(1)));
+                // Dashed in the legend as on the plot.
+                .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 18, y)], 5, 3, c.stroke_width(2)));
         }
     }
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperLeft)
         .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
+        .border_style(INK)
         .draw()?;
     Ok(())
 }
