@@ -26,7 +26,8 @@ fn cell(s: &str) -> String {
 }
 
 fn json_fields() -> String {
-    let mut out = String::from("| field | unit | required | default | allowed | meaning |\n|---|---|---|---|---|---|\n");
+    let mut out =
+        String::from("| field | unit | required | default | allowed | meaning |\n|---|---|---|---|---|---|\n");
     for f in FIELDS {
         let required = match f.requirement {
             Requirement::Required => "yes".to_string(),

@@ -231,7 +231,10 @@ impl TimePlot {
                 "speed [rpm]",
                 "[µm]",
                 (r0, r1),
-                vec![line(&format!("{name} x"), colour, true, amp(0)), line(&format!("{name} y"), colour, false, amp(1))],
+                vec![
+                    line(&format!("{name} x"), colour, true, amp(0)),
+                    line(&format!("{name} y"), colour, false, amp(1)),
+                ],
             )?;
             // Lag in [0, 360) deg, as vibration analysers show it (not unwrapped: a drifting
             // phase then shows the free whirl a fast run-up leaves behind, not a fictitious lag).
