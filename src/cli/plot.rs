@@ -90,11 +90,11 @@ pub fn ratios_svg(
                 let c = colors[k];
                 // The absolute value at Λ = 1 beside the ratio: what the curve is a ratio to.
                 let at_sync = s[(k / 2, k % 2)];
-                let absolute = if label.starts_with('K') {
-                    format!("{:.4} MN/m", at_sync * 1e-6)
-                } else {
-                    format!("{:.4} kN s/m", at_sync * 1e-3)
-                };
+                let (value, unit) =
+                    if label.starts_with('K') { (at_sync * 1e-6, "MN/m") } else { (at_sync * 1e-3, "kN s/m") };
+                // Four significant digits.
+                let decimals = (3 - value.abs().max(1e-12).log10().floor() as i32).clamp(0, 12) as usize;
+                let absolute = format!("{value:.decimals$} {unit}");
                 let letter = if label.starts_with('K') { "k" } else { "b" };
                 chart
                     .draw_series(LineSeries::new(pts, c.stroke_width(2)))?
