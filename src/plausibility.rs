@@ -42,8 +42,8 @@ pub const MAX_PRESSURE: f64 = 20.7e6;
 /// Local film Reynolds number above which the Ng–Pan–Elrod fit is an extrapolation (module docs).
 pub const MAX_TURBULENT_REYNOLDS: f64 = 1e5;
 
-/// The Sommerfeld numbers of working bearings (a design-chart range: Raimondi and Boyd's
-/// charts span 1e-3 to about 10).
+/// The Sommerfeld numbers of working bearings (tiltpad's range for the warning; below it the
+/// equilibrium's failure is reported as a load beyond the film's capacity).
 pub const SOMMERFELD_RANGE: (f64, f64) = (1e-3, 50.0);
 
 /// Viscosity [Pa s] above which no oil is (module docs).
