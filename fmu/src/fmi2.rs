@@ -15,6 +15,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use crate::guard::{c_str, get_values, guarded, set_values, slice, slice_mut};
 use crate::instance::{Experiment, Instance, Phase};
 use crate::logger::{ERROR, Fmi2Logger, Logger, LoggerFn, Status};
+use crate::resource_uri::{FMI2_ARGUMENT, resource_path};
 use crate::states;
 use crate::variables::{Accessor, Version};
 
@@ -34,35 +35,6 @@ const CO_SIMULATION: c_int = 1;
 const DO_STEP_STATUS: c_int = 0;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 const TERMINATED: c_int = 3;
-
-/// `file:///abs/dir/`, `file:/abs/dir` or `file://localhost/abs` to a path, percent-decoded.
-pub fn uri_to_path(uri: &str) -> Result<std::path::PathBuf, String> {
-    let rest = uri
-        .strip_prefix("file://localhost/")
-        .map(|r| format!("/{r}"))
-        .or_else(|| uri.strip_prefix("file:///").map(|r| format!("/{r}")))
-        .or_else(|| uri.strip_prefix("file:/").map(|r| format!("/{r}")))
-        .ok_or_else(|| format!("fmuResourceLocation {uri:?} is not a file: URI"))?;
-    let bytes = rest.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' && i + 2 < bytes.len() {
-            let hex = std::str::from_utf8(&bytes[i + 1..i + 3]).ok().and_then(|h| u8::from_str_radix(h, 16).ok());
-            match hex {
-                Some(b) => {
-                    out.push(b);
-                    i += 3;
-                    continue;
-                }
-                None => return Err(format!("fmuResourceLocation {uri:?} has a bad percent escape")),
-            }
-        }
-        out.push(bytes[i]);
-        i += 1;
-    }
-    String::from_utf8(out).map(Into::into).map_err(|_| format!("fmuResourceLocation {uri:?} is not UTF-8"))
-}
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -105,8 +77,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return None;
         }
         let resources = match unsafe { c_str(resources) } {
-            Some(uri) => uri_to_path(uri),
-            None => Err("fmuResourceLocation is NULL".into()),
+            Some(uri) => resource_path(uri, FMI2_ARGUMENT),
+            None => Err(format!("{FMI2_ARGUMENT} is NULL")),
         };
         Instance::create(Version::Fmi2, name, unsafe { c_str(guid) }, resources, log)
     }));

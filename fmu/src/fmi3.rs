@@ -16,6 +16,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use crate::guard::{c_str, get_values, guarded, set_values, slice, slice_mut};
 use crate::instance::{Experiment, Instance};
 use crate::logger::{ERROR, Fmi3Logger, Logger, LoggerFn, Status};
+use crate::resource_uri::{FMI3_ARGUMENT, resource_path};
 use crate::states;
 use crate::variables::{Accessor, Field, Version, dependencies};
 
@@ -114,8 +115,8 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             return None;
         }
         let resources = match unsafe { c_str(resources) } {
-            Some(p) if !p.is_empty() => Ok(std::path::PathBuf::from(p)),
-            _ => Err("resourcePath is NULL or empty: the FMU needs its resources/ folder".to_string()),
+            Some(p) => resource_path(p, FMI3_ARGUMENT),
+            None => Err(format!("{FMI3_ARGUMENT} is NULL: the FMU needs its resources/ folder")),
         };
         Instance::create(Version::Fmi3, name, unsafe { c_str(token) }, resources, log)
     }));

@@ -6,6 +6,7 @@
 //! - [`instance`]: the shared FMI layer (state machine, experiment, FMU state);
 //! - [`guard`]: the boundary: the guard of every export, checked host pointers and counts;
 //! - [`logger`], [`states`]: status codes and the host's logger; FMU-state calls;
+//! - [`resource_uri`]: the host's resource location (`file:` URI, Windows or POSIX) as a path;
 //! - `fmi2`, `fmi3`: the exported C functions, thin translations to [`instance`];
 //! - [`description`], [`package`], [`setup`]: modelDescription.xml, documentation, the archive.
 //!
@@ -21,6 +22,7 @@ pub mod instance;
 pub mod logger;
 pub mod model;
 pub mod package;
+pub mod resource_uri;
 pub mod setup;
 pub mod states;
 pub mod values;
