@@ -8,7 +8,8 @@
 //! - [`logger`], [`states`]: status codes and the host's logger; FMU-state calls;
 //! - [`resource_uri`]: the host's resource location (`file:` URI, Windows or POSIX) as a path;
 //! - `fmi2`, `fmi3`: the exported C functions, thin translations to [`instance`];
-//! - [`description`], [`package`], [`setup`]: modelDescription.xml, documentation, the archive.
+//! - [`description`], [`package`], [`setup`]: modelDescription.xml, documentation, the archive;
+//! - [`table_stamp`]: the hash of the variable table's source, embedded for the packager to find.
 //!
 //! Besides the `fmi2*` and `fmi3*` functions the library exports one function of its own,
 //! [`tiltpad_fmu_package`], which `tiltpad fmu` calls, so that the XML in an archive always comes
@@ -25,6 +26,7 @@ pub mod package;
 pub mod resource_uri;
 pub mod setup;
 pub mod states;
+pub mod table_stamp;
 pub mod values;
 pub mod variables;
 
@@ -40,13 +42,26 @@ struct PackageRequest {
     coupling: Coupling,
     fmi_version: Version,
     out: std::path::PathBuf,
+    /// The library to pack for this platform (the caller loaded it).
+    library: std::path::PathBuf,
+    /// Every platform's library, this one's among them; default: this platform's `library` only.
+    #[serde(default)]
+    platforms: Vec<PlatformLibrary>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlatformLibrary {
+    platform: package::Platform,
     library: std::path::PathBuf,
 }
 
-/// Package an FMU. `request` is JSON `{"config", "coupling", "fmi_version", "out", "library"}`;
-/// a message (the GUID, or the error) is written to `message` (NUL-terminated, at most `capacity`
-/// bytes). Returns 0 on success, 2 for a bad bearing file or library, 3 when the archive cannot be
-/// written, 1 for other failures.
+/// Package an FMU. `request` is JSON `{"config", "coupling", "fmi_version", "out", "library",
+/// "platforms": [{"platform": "win64", "library": PATH}, ...]}` (`platforms` optional: this
+/// platform's `library` alone); a message (the GUID, or the error) is written to `message`
+/// (NUL-terminated, at most `capacity` bytes). Returns 0 on success, 2 for a bad bearing file, 3
+/// when the archive cannot be written, 4 for a bad library (wrong machine, no or another
+/// variable-table stamp, a folder the FMI version lacks), 1 for other failures.
 ///
 /// # Safety
 /// `request` is a NUL-terminated string; `message` has room for `capacity` bytes.
@@ -55,7 +70,13 @@ pub unsafe extern "C" fn tiltpad_fmu_package(request: *const c_char, message: *m
     let result = std::panic::catch_unwind(|| -> Result<String, (c_int, String)> {
         let text = unsafe { guard::c_str(request) }.ok_or((2, "request is NULL or not UTF-8".to_string()))?;
         let r: PackageRequest = serde_json::from_str(text).map_err(|e| (2, format!("bad request: {e}")))?;
-        package::write_fmu(&r.config, r.coupling, r.fmi_version, &r.out, &r.library)
+        let libraries: Vec<(package::Platform, std::path::PathBuf)> = if r.platforms.is_empty() {
+            let host = package::Platform::host().ok_or((4, "this platform has no FMI binary folder".to_string()))?;
+            vec![(host, r.library)]
+        } else {
+            r.platforms.into_iter().map(|p| (p.platform, p.library)).collect()
+        };
+        package::write_fmu(&r.config, r.coupling, r.fmi_version, &r.out, &libraries)
     });
     let (code, msg) = match result {
         Ok(Ok(guid)) => (0, guid),
