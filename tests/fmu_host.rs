@@ -367,8 +367,9 @@ fn wrong_calls_and_bad_values_are_logged_errors_not_crashes() {
     assert!(i.is_none() && m.iter().any(|s| s.contains("bad resources")), "{m:?}");
     let (i, m) = Fmu2::try_new(&u, &guid, "http://example.com/");
     assert!(i.is_none() && m.iter().any(|s| s.contains("not a file: URI")), "{m:?}");
-    // A percent-encoded URI is accepted.
-    let encoded = uri.replace('/', "%2F").replacen("file:%2F%2F", "file://", 1);
+    // A percent-encoded URI is accepted (the path after file:/// encoded: `file://%2F...`
+    // would make the encoded path a host name, RFC 3986 §3.2.2).
+    let encoded = uri.replace('/', "%2F").replacen("file:%2F%2F%2F", "file:///", 1);
     assert!(Fmu2::try_new(&u, &guid, &encoded).0.is_some());
 
     // Every refused call is an Error that leaves the instance in the error state (FMI 2.0.4
