@@ -338,3 +338,22 @@ fn wine_and_qemu_runs_agree_with_linux64() {
         }
     }
 }
+
+#[test]
+fn the_cross_check_submission_with_win64_follows_the_rules() {
+    let Some(_) = cross_libraries() else { return };
+    let dir = common::scratch("platform-cross-check");
+    let out = Command::new(common::python("TILTPAD_PYTHON", "requirements.txt", "venv"))
+        .arg(format!("{ROOT}/tests/python/cross_check_rules.py"))
+        .arg(env!("CARGO_BIN_EXE_tiltpad"))
+        .arg(common::fmu_library())
+        .arg(format!("{ROOT}/examples"))
+        .arg(&dir)
+        .env("TILTPAD_CROSS_CHECK_PLATFORMS", "linux64,win64")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    println!("{stdout}");
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("all cross-check rule checks passed") && stdout.contains("6 FMUs"), "{stdout}");
+}
