@@ -1,7 +1,7 @@
 //! The FMU's foreign binaries (issue 20): `fmu/cross.sh` builds tiltpad-fmu for win64
 //! (x86_64-pc-windows-gnu) and aarch64-linux; `tiltpad fmu --platforms` packs them beside the
 //! linux64 library in one archive, which fmpy's validate_fmu accepts; and one small C host
-//! (`tests/cross/fmi2_host.c`), built for each platform, runs the same FMI 2 call sequence on
+//! (`tests/cross/fmi_host.c`), built for each platform, runs the same FMI 2 and FMI 3 call sequence on
 //! each binary, natively, under Wine and under qemu-user: the outputs agree with linux64's.
 //!
 //! Built only with the cargo feature `fmu-platforms` (`cargo test --release --features
@@ -236,7 +236,7 @@ fn host_rows(what: &str, out: std::process::Output) -> Vec<Vec<f64>> {
 /// The largest difference between two runs, per output, relative to that output's largest
 /// magnitude over the run (a value crossing zero has no relative error of its own).
 fn worst_relative(a: &[Vec<f64>], b: &[Vec<f64>]) -> Vec<f64> {
-    (0..OUTPUTS.len())
+    (0..a[0].len())
         .map(|i| {
             let scale = a.iter().map(|r| r[i].abs()).fold(0.0, f64::max);
             a.iter().zip(b).map(|(x, y)| (x[i] - y[i]).abs() / scale).fold(0.0, f64::max)
@@ -252,89 +252,137 @@ fn wine() -> &'static str {
         .expect("wine64 (fmu/cross.sh --test-tools installs it)")
 }
 
-#[test]
-fn wine_and_qemu_runs_agree_with_linux64() {
-    let Some(_) = cross_libraries() else { return };
-    // A folder with a space, so that the resource URI carries a percent escape.
-    let dir = common::scratch("platform-runs").join("fmu dir");
-    std::fs::create_dir_all(&dir).unwrap();
-    let r = package(2, "linux64,win64", &dir);
+/// One FMI version's call sequence on the three platforms' binaries: (linux64, win64 under
+/// Wine, aarch64-linux under qemu) rows and the seconds Wine and qemu took.
+struct Runs {
+    names: Vec<&'static str>,
+    linux: Vec<Vec<f64>>,
+    windows: Vec<Vec<f64>>,
+    arm: Vec<Vec<f64>>,
+    seconds: (f64, f64),
+}
+
+/// The hosts, built once per test: native, mingw (with the stand-in DLL beside it), aarch64.
+fn hosts(dir: &Path) -> (PathBuf, PathBuf, PathBuf) {
+    let native = dir.join("fmi_host");
+    compile("gcc", "fmi_host.c", &native, &["-ldl"]);
+    let exe = dir.join("fmi_host.exe");
+    compile("x86_64-w64-mingw32-gcc", "fmi_host.c", &exe, &[]);
+    // Found first: the application's folder is searched before the system's.
+    compile("x86_64-w64-mingw32-gcc", "process_prng.c", &dir.join("bcryptprimitives.dll"), &["-shared", "-ladvapi32"]);
+    let arm = dir.join("fmi_host-aarch64");
+    compile("aarch64-linux-gnu-gcc", "fmi_host.c", &arm, &["-ldl"]);
+    (native, exe, arm)
+}
+
+fn windows_path(p: &Path) -> String {
+    format!("Z:{}", p.to_str().unwrap().replace('/', "\\"))
+}
+
+fn run_platforms(version: u8, dir: &Path, hosts: &(PathBuf, PathBuf, PathBuf)) -> Runs {
+    let r = package(version, if version == 2 { "linux64,win64" } else { "linux64,win64,aarch64-linux" }, dir);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    let root = dir.join("unpacked");
-    common::unzip_stored(&dir.join("journal2.fmu"), &root);
+    let root = dir.join(format!("unpacked{version}"));
+    common::unzip_stored(&dir.join(format!("journal{version}.fmu")), &root);
     let xml = std::fs::read_to_string(root.join("modelDescription.xml")).unwrap();
     let guid = common::guid_of(&xml);
     let unbalance = common::vr_of(&xml, "unbalance").to_string();
-    let outputs: Vec<String> = OUTPUTS.iter().map(|n| common::vr_of(&xml, n).to_string()).collect();
+    // FMI 3 has the pad tilts as one array variable: the scalars only.
+    let names: Vec<&'static str> = OUTPUTS.iter().copied().filter(|n| version == 2 || *n != "pad_1_tilt").collect();
+    let outputs: Vec<String> = names.iter().map(|n| common::vr_of(&xml, n).to_string()).collect();
     let outputs = outputs.join(",");
-    let escaped = root.to_str().unwrap().replace(' ', "%20");
+    let v = version.to_string();
+    let resources = root.join("resources");
+    // FMI 2: a URI with a percent escape (the folder has a space); FMI 3: a native path.
+    let escaped = resources.to_str().unwrap().replace(' ', "%20");
+    let (here, wine_resources) = if version == 2 {
+        (format!("file://{escaped}"), format!("file:///Z:{escaped}"))
+    } else {
+        (format!("{}/", resources.display()), format!("{}\\", windows_path(&resources)))
+    };
+    let (linux_folder, win_folder) =
+        if version == 2 { ("linux64", "win64") } else { ("x86_64-linux", "x86_64-windows") };
+    let args = [&guid, &unbalance, &outputs];
 
-    // linux64, natively.
-    let native = dir.join("fmi2_host");
-    compile("gcc", "fmi2_host.c", &native, &["-ldl"]);
-    let lib = root.join("binaries/linux64/tiltpad.so");
-    let uri = format!("file://{escaped}/resources");
     let linux = host_rows(
-        "linux64",
-        Command::new(&native).arg(&lib).args([&uri, &guid, &unbalance, &outputs]).output().unwrap(),
+        &format!("FMI {version} linux64"),
+        Command::new(&hosts.0)
+            .arg(&v)
+            .arg(root.join(format!("binaries/{linux_folder}/tiltpad.so")))
+            .arg(&here)
+            .args(args)
+            .output()
+            .unwrap(),
     );
 
-    // win64 under Wine, from file:///Z:/... (Wine's Z: is /), with the stand-in
-    // bcryptprimitives.dll beside the host (found first: the application's folder).
-    let exe = dir.join("fmi2_host.exe");
-    compile("x86_64-w64-mingw32-gcc", "fmi2_host.c", &exe, &[]);
-    compile("x86_64-w64-mingw32-gcc", "process_prng.c", &dir.join("bcryptprimitives.dll"), &["-shared", "-ladvapi32"]);
     let home = std::env::var("HOME").unwrap_or_else(|_| "/tmp".into());
-    let prefix = PathBuf::from(home).join(".cache/tiltpad/wine-prefix");
-    let win_lib = format!("Z:{}", root.join("binaries/win64/tiltpad.dll").to_str().unwrap().replace('/', "\\"));
-    let win_uri = format!("file:///Z:{escaped}/resources");
     let start = std::time::Instant::now();
     let wine_out = Command::new(wine())
-        .arg(&exe)
-        .arg(&win_lib)
-        .args([&win_uri, &guid, &unbalance, &outputs])
-        .env("WINEPREFIX", &prefix)
+        .arg(&hosts.1)
+        .arg(&v)
+        .arg(windows_path(&root.join(format!("binaries/{win_folder}/tiltpad.dll"))))
+        .arg(&wine_resources)
+        .args(args)
+        .env("WINEPREFIX", PathBuf::from(home).join(".cache/tiltpad/wine-prefix"))
         .env("WINEDEBUG", "-all")
         .env("WINEDLLOVERRIDES", "bcryptprimitives=n;mscoree,mshtml=")
         .output()
         .unwrap();
     let wine_seconds = start.elapsed().as_secs_f64();
-    let windows = host_rows("win64 under Wine", wine_out);
+    let windows = host_rows(&format!("FMI {version} win64 under Wine ({wine_resources})"), wine_out);
 
-    // aarch64-linux under qemu-user, its libc from the cross sysroot. The FMI 3 archive holds
-    // the aarch64 binary; the FMI 2 call sequence runs on it directly (one binary serves both).
-    let arm_host = dir.join("fmi2_host-aarch64");
-    compile("aarch64-linux-gnu-gcc", "fmi2_host.c", &arm_host, &["-ldl"]);
-    let r = package(3, "linux64,win64,aarch64-linux", &dir);
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    let root3 = dir.join("unpacked3");
-    common::unzip_stored(&dir.join("journal3.fmu"), &root3);
+    // aarch64 under qemu-user, its libc from the cross sysroot. FMI 2 has no ARM folder: its
+    // call sequence runs on the FMI 3 archive's aarch64 binary (one binary serves both versions).
+    let arm_lib = if version == 2 {
+        let r = package(3, "linux64,win64,aarch64-linux", dir);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let arm_root = dir.join("unpacked-arm");
+        common::unzip_stored(&dir.join("journal3.fmu"), &arm_root);
+        arm_root.join("binaries/aarch64-linux/tiltpad.so")
+    } else {
+        root.join("binaries/aarch64-linux/tiltpad.so")
+    };
     let start = std::time::Instant::now();
     let arm = host_rows(
-        "aarch64-linux under qemu",
+        &format!("FMI {version} aarch64-linux under qemu"),
         Command::new("qemu-aarch64-static")
             .args(["-L", "/usr/aarch64-linux-gnu"])
-            .arg(&arm_host)
-            .arg(root3.join("binaries/aarch64-linux/tiltpad.so"))
-            .args([&uri, &guid, &unbalance, &outputs])
+            .arg(&hosts.2)
+            .arg(&v)
+            .arg(&arm_lib)
+            .arg(&here)
+            .args(args)
             .output()
             .unwrap(),
     );
-    let qemu_seconds = start.elapsed().as_secs_f64();
+    Runs { names, linux, windows, arm, seconds: (wine_seconds, start.elapsed().as_secs_f64()) }
+}
 
-    let moved = (linux[99][0] - linux[0][0]).abs();
-    assert!(moved > 1e-9, "the journal did not move ({moved:e} m): the comparison would be empty");
-    for (name, other, seconds) in
-        [("win64 (Wine)", &windows, wine_seconds), ("aarch64-linux (qemu)", &arm, qemu_seconds)]
-    {
-        let worst = worst_relative(&linux, other);
-        let identical = linux == *other;
-        println!("{name} vs linux64, 100 steps ({seconds:.1} s): bit-identical {identical}");
-        for (n, w) in OUTPUTS.iter().zip(&worst) {
-            println!("  {n:20} {w:.2e}");
-        }
-        for (n, w) in OUTPUTS.iter().zip(&worst) {
-            assert!(*w <= 1e-9, "{name}: {n} differs from linux64 by {w:e} of its size");
+#[test]
+fn wine_and_qemu_runs_agree_with_linux64() {
+    let Some(_) = cross_libraries() else { return };
+    // A folder with a space, so that the FMI 2 resource URI carries a percent escape.
+    let dir = common::scratch("platform-runs").join("fmu dir");
+    std::fs::create_dir_all(&dir).unwrap();
+    let hosts = hosts(&dir);
+    for version in [2, 3] {
+        let runs = run_platforms(version, &dir, &hosts);
+        let moved = (runs.linux[99][0] - runs.linux[0][0]).abs();
+        assert!(moved > 1e-9, "the journal did not move ({moved:e} m): the comparison would be empty");
+        let cases =
+            [("win64 (Wine)", &runs.windows, runs.seconds.0), ("aarch64-linux (qemu)", &runs.arm, runs.seconds.1)];
+        for (name, other, seconds) in cases {
+            let worst = worst_relative(&runs.linux, other);
+            println!(
+                "FMI {version}, {name} vs linux64, 100 steps ({seconds:.1} s): bit-identical {}",
+                runs.linux == *other
+            );
+            for (n, w) in runs.names.iter().zip(&worst) {
+                println!("  {n:20} {w:.2e}");
+            }
+            for (n, w) in runs.names.iter().zip(&worst) {
+                assert!(*w <= 1e-9, "FMI {version}, {name}: {n} differs from linux64 by {w:e} of its size");
+            }
         }
     }
 }
