@@ -74,7 +74,7 @@ fn cross_target_dir() -> PathBuf {
 }
 
 /// `--platforms` as (name, library) pairs; the host's library is `host_library`, the others
-/// fmu/cross.sh's builds.
+/// fmu/cross.sh's builds. Empty without `--platforms`: the library then packs itself alone.
 fn platform_libraries(
     names: &[String],
     fmi_version: u8,
@@ -84,7 +84,8 @@ fn platform_libraries(
     let known = || PLATFORMS.map(|p| p.0).join(", ");
     let mut out: Vec<(&'static str, PathBuf)> = Vec::new();
     if names.is_empty() {
-        return Ok(vec![(host.unwrap_or("linux64"), host_library.to_path_buf())]);
+        // The library packs itself under its own platform's folder (macOS included).
+        return Ok(Vec::new());
     }
     for given in names {
         let Some(&(name, target, file, fmi2)) = PLATFORMS.iter().find(|p| p.0 == given.trim()) else {
@@ -252,6 +253,9 @@ pub fn run(a: &Args) -> Result<(), Failure> {
 }
 
 fn names_of(platforms: &[(&str, PathBuf)]) -> String {
+    if platforms.is_empty() {
+        return host_platform().unwrap_or("this computer's").to_string();
+    }
     platforms.iter().map(|p| p.0).collect::<Vec<_>>().join(", ")
 }
 
