@@ -44,7 +44,8 @@ struct PackageRequest {
     out: std::path::PathBuf,
     /// The library to pack for this platform (the caller loaded it).
     library: std::path::PathBuf,
-    /// Every platform's library, this one's among them; default: this platform's `library` only.
+    /// The libraries to pack, one per platform (this one's need not be among them); empty: this
+    /// platform's `library` alone.
     #[serde(default)]
     platforms: Vec<PlatformLibrary>,
 }
