@@ -299,7 +299,7 @@ mod tests {
         let cases: [(&str, fn(&mut Params)); 11] = [
             ("viscosity", |p| p.viscosity = -1e308),
             ("relative_tolerance", |p| p.relative_tolerance = -9.2e18),
-            ("model", |p| p.model = 4),
+            ("model", |p| p.model = 5),
             ("integrator", |p| p.integrator = 0),
             ("journal_mass", |p| p.journal_mass = 0.0),
             ("unbalance", |p| p.unbalance = -1.0),

@@ -112,6 +112,14 @@ def test_stepping_with_inputs_and_outputs():
     with pytest.raises(ValueError) as info:
         s.set_inputs(external=[float("nan"), 0.0])
     assert "external" in info.value.field
+    # Finite values past the core's limits (one set for the FMU, the ROS 2 node and Python): a
+    # journal surface speed above 200 m/s, a specific load above 50 MPa.
+    with pytest.raises(ValueError) as info:
+        s.set_inputs(speed_rpm=1e300)
+    assert "speed" in info.value.field
+    with pytest.raises(ValueError) as info:
+        s.set_inputs(external=[1e12, 0.0])
+    assert "external" in info.value.field
     with pytest.raises(ValueError) as info:
         s.set_state('{"time": "soon"}')
     assert info.value.field == "state"

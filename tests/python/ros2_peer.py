@@ -266,11 +266,15 @@ if mode == "refusals":
     speed_pub.publish(Float64(data=-10.0))
     force_pub.publish(Vector3(x=1.0, y=2.0, z=3.0))
     force_pub.publish(Vector3(x=float("inf"), y=0.0, z=0.0))
+    # Finite but past the core's limits (the FMU's and Python's too): a surface speed of 200 m/s,
+    # a specific load of 50 MPa.
+    speed_pub.publish(Float64(data=1e300))
+    force_pub.publish(Vector3(x=1e12, y=0.0, z=0.0))
 
     def refusals():
         return sum("refused" in m.msg and m.level == 30 for m in received["rosout"])
 
-    if not spin_until(lambda: refusals() >= 4, 30):
+    if not spin_until(lambda: refusals() >= 6, 30):
         fail(f"rosout: {[m.msg for m in received['rosout']]}")
     n0 = len(received["pads"])
     if not spin_until(lambda: len(received["pads"]) >= n0 + 10, 30):
