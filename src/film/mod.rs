@@ -378,6 +378,11 @@ impl PadFilm {
         self.flooded_margin = margin.max(0.0) / self.pressure_scale;
     }
 
+    /// The reference viscosity μ [Pa s] (the viscosity ratios multiply it).
+    pub(crate) fn reference_viscosity(&self) -> f64 {
+        self.pressure_scale * self.cp * self.cp / (self.radius * self.radius)
+    }
+
     /// The viscosity ratios at the θ-faces (1 when isoviscous).
     pub(crate) fn viscosity_profile(&self) -> &[f64] {
         &self.visc_face

@@ -259,9 +259,15 @@ impl TabulatedBearing {
                 TableKey::Laminar => String::from("laminar"),
                 TableKey::Speed(_) => format!("{:016x}", omega.to_bits()),
             };
+            // A laminar table serves every viscosity (its loads scale with it): the key leaves the
+            // viscosity out, and the table is scaled to the bearing's (`set_viscosity`).
+            let mut keyed = self.model.bearing.clone();
+            if key == TableKey::Laminar {
+                keyed.viscosity = 1.0;
+            }
             let description = format!(
-                "{:?}|pad {j}|{:?}|{:?}|{:016x}|{speed}|{}|{}|v1",
-                self.model.bearing,
+                "{:?}|pad {j}|{:?}|{:?}|{:016x}|{speed}|{}|{}|v2",
+                keyed,
                 film.viscosity_profile(),
                 self.grid,
                 self.limit.to_bits(),
@@ -271,7 +277,7 @@ impl TabulatedBearing {
             let store_key = format!("{:016x}", fnv1a(description.as_bytes()));
             let cached =
                 self.store.load(&store_key).and_then(|b| PadTable::from_bytes(film, self.limit, self.grid, &b));
-            let t = match cached {
+            let mut t = match cached {
                 Some(t) => {
                     self.report.cached += 1;
                     t
@@ -284,6 +290,9 @@ impl TabulatedBearing {
                     t
                 }
             };
+            if key == TableKey::Laminar {
+                t.set_viscosity(self.model.bearing.viscosity);
+            }
             self.report.memory += t.memory();
             self.report.stated_error = self.report.stated_error.max(t.stated_error());
             self.report.poor_cells += t.poor_cells();

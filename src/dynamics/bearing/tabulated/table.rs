@@ -74,6 +74,11 @@ pub(crate) struct PadTable {
     poor: Vec<bool>,
     stated: ForceError,
     poor_cells: usize,
+    /// The viscosity the nodes were solved at [Pa s], and the factor the loads are multiplied by:
+    /// a laminar film's loads are proportional to the viscosity (its Reynolds equation is linear in
+    /// μ), so one table serves every viscosity (`set_viscosity`).
+    viscosity: f64,
+    scale: f64,
 }
 
 /// A cell whose centre is off the exact force by more than this fraction of a loaded pad's
@@ -204,6 +209,8 @@ impl PadTable {
             poor: vec![false; cells],
             stated: ForceError::default(),
             poor_cells: 0,
+            viscosity: film.reference_viscosity(),
+            scale: 1.0,
         };
         // The drive's magnitude: the speed's own (any value gives the same table up to round-off;
         // this one keeps the solves at the scale they are used at).
@@ -250,6 +257,12 @@ impl PadTable {
             }
         }
         Ok(table)
+    }
+
+    /// Use the table at the reference viscosity `mu` [Pa s] (laminar films only: the loads scale
+    /// with μ; a turbulent film's operator depends on μ through its Reynolds number).
+    pub fn set_viscosity(&mut self, mu: f64) {
+        self.scale = mu / self.viscosity;
     }
 
     /// The largest error of the cells in use (at their centres; see [`build`](Self::build)).
@@ -420,14 +433,21 @@ impl PadTable {
         let (fr, d_fr) = channel(0);
         let (ft, d_ft) = channel(1);
         let (p, _) = channel(2);
-        Some(TableLoads { fr, ft, max_pressure: p.max(0.0), d_fr, d_ft })
+        let k = self.scale;
+        Some(TableLoads {
+            fr: k * fr,
+            ft: k * ft,
+            max_pressure: k * p.max(0.0),
+            d_fr: d_fr.map(|d| k * d),
+            d_ft: d_ft.map(|d| k * d),
+        })
     }
 
     /// The table as bytes (for a cache kept by an adapter; [`from_bytes`](Self::from_bytes)).
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut out = Vec::with_capacity(16 + self.data.len() * 24 + self.poor.len());
-        out.extend_from_slice(b"tiltpad-table-1\n");
-        for x in [self.stated.loaded, self.stated.light] {
+        out.extend_from_slice(b"tiltpad-table-2\n");
+        for x in [self.stated.loaded, self.stated.light, self.viscosity] {
             out.extend_from_slice(&x.to_le_bytes());
         }
         for v in &self.data {
@@ -444,15 +464,16 @@ impl PadTable {
     pub fn from_bytes(film: &PadFilm, limit: f64, grid: TableGrid, bytes: &[u8]) -> Option<Self> {
         let nodes = grid.direction * grid.radial * grid.drive;
         let cells = grid.direction * (grid.radial - 1) * grid.drive;
-        let head = b"tiltpad-table-1\n";
-        if bytes.len() != head.len() + 16 + nodes * 24 + cells || !bytes.starts_with(head) {
+        let head = b"tiltpad-table-2\n";
+        if bytes.len() != head.len() + 24 + nodes * 24 + cells || !bytes.starts_with(head) {
             return None;
         }
         let f = |at: usize| f64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes"));
-        let body = head.len() + 16;
+        let body = head.len() + 24;
         let data: Vec<[f64; 3]> = (0..nodes).map(|i| std::array::from_fn(|c| f(body + 24 * i + 8 * c))).collect();
         let poor: Vec<bool> = bytes[body + 24 * nodes..].iter().map(|&b| b != 0).collect();
-        if data.iter().flatten().any(|x| !x.is_finite()) {
+        let viscosity = f(head.len() + 16);
+        if data.iter().flatten().any(|x| !x.is_finite()) || !(viscosity > 0.0 && viscosity.is_finite()) {
             return None;
         }
         let pad = *film.pad();
@@ -468,6 +489,8 @@ impl PadTable {
             poor_cells: poor.iter().filter(|&&p| p).count(),
             poor,
             stated: ForceError { loaded: f(head.len()), light: f(head.len() + 8) },
+            viscosity,
+            scale: 1.0,
         })
     }
 
@@ -602,6 +625,24 @@ mod tests {
         assert!((l.fr - exact[0]).hypot(l.ft - exact[1]) <= 1e-9 * exact[0].hypot(exact[1]), "{l:?} vs {exact:?}");
     }
 
+    /// A laminar table serves every viscosity: scaled to 2μ it equals the table built at 2μ.
+    #[test]
+    fn a_laminar_table_scales_with_the_viscosity() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/five-pad-lbp.json");
+        let mut b = crate::config::load_file(std::path::Path::new(path)).unwrap().1;
+        b.transition_reynolds = None;
+        let grid = TableGrid { direction: 16, radial: 6, drive: 12 };
+        let mut t1 = PadTable::build(&PadFilm::new(&b, 0), OMEGA, 0.018, grid, 2).unwrap();
+        b.viscosity *= 2.0;
+        let t2 = PadTable::build(&PadFilm::new(&b, 0), OMEGA, 0.018, grid, 2).unwrap();
+        t1.set_viscosity(b.viscosity);
+        let k = PadKinematics { a: 0.7, b: 0.1, a_dot: 1.0, b_dot: -20.0 };
+        let (l1, l2) = (t1.interpolate(&k, OMEGA).unwrap(), t2.interpolate(&k, OMEGA).unwrap());
+        let scale = l2.fr.hypot(l2.ft);
+        assert!((l1.fr - l2.fr).hypot(l1.ft - l2.ft) <= 1e-12 * scale, "{l1:?} vs {l2:?}");
+        assert!((l1.d_fr[0] - l2.d_fr[0]).abs() <= 1e-12 * l2.d_fr[0].abs(), "{l1:?} vs {l2:?}");
+    }
+
     /// Finer grids are closer to the exact film (third-order interpolation: the error at a
     /// loaded pad's state falls by at least 8 when the grid is doubled), and the bytes read back
     /// as the same table.
@@ -626,6 +667,7 @@ mod tests {
         assert_eq!(back.data, t.data);
         assert_eq!(back.poor, t.poor);
         assert_eq!(back.stated, t.stated);
+        assert_eq!(back.viscosity, t.viscosity);
         assert!(
             PadTable::from_bytes(&film, 0.018, TableGrid { direction: 24, radial: 8, drive: 18 }, &t.to_bytes())
                 .is_none()
