@@ -120,6 +120,33 @@ pub(crate) fn film_state(j: &Journal, v: &[f64; 4]) -> crate::film::FilmState {
     }
 }
 
+/// A pad whose massless rates are states with algebraic rows (the algebraic layout), seen with
+/// those rates condensed, and their values in `y` as the warm start: what `make_consistent`
+/// solves. None for a pad without algebraic rates.
+pub(crate) fn algebraic_as_condensed(s: &PadSlots, y: &[f64]) -> Option<(PadSlots, PadRates)> {
+    if !(s.tilt_algebraic || s.pivot_algebraic) {
+        return None;
+    }
+    let condensed = PadSlots {
+        tilt_rate: if s.tilt_algebraic { None } else { s.tilt_rate },
+        pivot_rate: if s.pivot_algebraic { None } else { s.pivot_rate },
+        ..*s
+    };
+    let warm =
+        PadRates { tilt_rate: s.tilt_rate.map_or(0.0, |i| y[i]), pivot_rate: s.pivot_rate.map_or(0.0, |i| y[i]) };
+    Some((condensed, warm))
+}
+
+/// Write the solved algebraic rates `rate` of pad slots `s` into `y`.
+pub(crate) fn write_algebraic_rates(s: &PadSlots, rate: &PadRates, y: &mut [f64]) {
+    if let (true, Some(i)) = (s.tilt_algebraic, s.tilt_rate) {
+        y[i] = rate.tilt_rate;
+    }
+    if let (true, Some(i)) = (s.pivot_algebraic, s.pivot_rate) {
+        y[i] = rate.pivot_rate;
+    }
+}
+
 /// Massless DOFs whose rates are condensed (2 = tilt, 3 = pivot, in q = (x, y, δ, ξ)).
 fn condensed_dofs(s: &PadSlots) -> ([usize; 2], usize) {
     let mut z = [0; 2];

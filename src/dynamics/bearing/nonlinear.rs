@@ -84,27 +84,10 @@ impl NonlinearBearing {
         let mut solves = 0;
         for (k, film) in self.model.films.iter_mut().enumerate() {
             let s = layout.pads[k];
-            if !(s.tilt_algebraic || s.pivot_algebraic) {
-                continue;
-            }
-            // The same pad seen with its algebraic rates condensed.
-            let condensed = crate::dynamics::layout::PadSlots {
-                tilt_rate: if s.tilt_algebraic { None } else { s.tilt_rate },
-                pivot_rate: if s.pivot_algebraic { None } else { s.pivot_rate },
-                ..s
-            };
-            let warm = PadRates {
-                tilt_rate: s.tilt_rate.map_or(0.0, |i| y[i]),
-                pivot_rate: s.pivot_rate.map_or(0.0, |i| y[i]),
-            };
+            let Some((condensed, warm)) = super::algebraic_as_condensed(&s, y) else { continue };
             let (rate, _) = solve_condensed(film, &condensed, &self.params, k, j, y, warm, omega, MAX_RATE_ITERATIONS)?;
             solves += 1;
-            if let (true, Some(i)) = (s.tilt_algebraic, s.tilt_rate) {
-                y[i] = rate.tilt_rate;
-            }
-            if let (true, Some(i)) = (s.pivot_algebraic, s.pivot_rate) {
-                y[i] = rate.pivot_rate;
-            }
+            super::write_algebraic_rates(&s, &rate, y);
         }
         Ok(solves)
     }

@@ -159,6 +159,16 @@ pub(crate) struct TabulatedBearing {
     store: Arc<dyn TableStore>,
 }
 
+/// The film matrices of the film's last solve (zero when not `wanted`, e.g. an unloaded pad).
+fn exact_matrices(film: &mut crate::film::PadFilm, wanted: bool) -> (Matrix4<f64>, Matrix4<f64>) {
+    if wanted {
+        let c = film.coefficients();
+        (c.stiffness, c.damping)
+    } else {
+        (Matrix4::zeros(), Matrix4::zeros())
+    }
+}
+
 /// One pad evaluated: its loads and film matrices (zero when unloaded).
 struct PadEval {
     loads: PadLoads,
@@ -406,12 +416,7 @@ impl TabulatedBearing {
         let Some(t) = Self::table_loads(tables, self.shape_of[k], &kin, omega) else {
             self.report.exact_fallbacks += 1;
             let loads = film.solve(&fs, omega)?;
-            let (stiffness, damping) = if with_matrices && loads.loaded {
-                let c = film.coefficients();
-                (c.stiffness, c.damping)
-            } else {
-                (Matrix4::zeros(), Matrix4::zeros())
-            };
+            let (stiffness, damping) = exact_matrices(film, with_matrices && loads.loaded);
             return Ok(PadEval { loads, stiffness, damping, tabulated: false });
         };
         // The interpolant ripples about zero where the exact film is cavitated whole (up to about
@@ -583,12 +588,7 @@ impl TabulatedBearing {
         self.report.exact_fallbacks += 1;
         let film = &mut self.model.films[k];
         let (rate, loads) = super::nonlinear::solve_condensed(film, s, &self.params, k, j, y, warm, omega, 12)?;
-        let (stiffness, damping) = if loads.loaded {
-            let c = film.coefficients();
-            (c.stiffness, c.damping)
-        } else {
-            (Matrix4::zeros(), Matrix4::zeros())
-        };
+        let (stiffness, damping) = exact_matrices(film, loads.loaded);
         Ok((rate, PadEval { loads, stiffness, damping, tabulated: false }))
     }
 
@@ -648,25 +648,9 @@ impl TabulatedBearing {
         self.anchors_at(omega)?;
         for k in 0..layout.pads.len() {
             let s = layout.pads[k];
-            if !(s.tilt_algebraic || s.pivot_algebraic) {
-                continue;
-            }
-            let condensed = PadSlots {
-                tilt_rate: if s.tilt_algebraic { None } else { s.tilt_rate },
-                pivot_rate: if s.pivot_algebraic { None } else { s.pivot_rate },
-                ..s
-            };
-            let warm = PadRates {
-                tilt_rate: s.tilt_rate.map_or(0.0, |i| y[i]),
-                pivot_rate: s.pivot_rate.map_or(0.0, |i| y[i]),
-            };
+            let Some((condensed, warm)) = super::algebraic_as_condensed(&s, y) else { continue };
             let (rate, _) = self.solve_pad(&tables, self.anchor(k), k, &condensed, j, y, warm, omega)?;
-            if let (true, Some(i)) = (s.tilt_algebraic, s.tilt_rate) {
-                y[i] = rate.tilt_rate;
-            }
-            if let (true, Some(i)) = (s.pivot_algebraic, s.pivot_rate) {
-                y[i] = rate.pivot_rate;
-            }
+            super::write_algebraic_rates(&s, &rate, y);
         }
         Ok(0)
     }
