@@ -304,8 +304,8 @@ pub struct OperatingConfig {
 }
 
 impl ThermalConfig {
-    fn validate(&self, density: f64) -> Result<crate::thermal::ThermalModel, InputError> {
-        use crate::thermal::{Lubricant, ThermalModel, Walther};
+    fn validate(&self, density: f64) -> Result<crate::lubricant::ThermalModel, InputError> {
+        use crate::lubricant::{Lubricant, ThermalModel, Walther};
         let law = match (&self.lubricant, &self.kinematic_viscosity) {
             (Some(_), Some(_)) => {
                 return Err(InputError::new(

@@ -69,6 +69,10 @@ impl PadGeometry {
     }
 }
 
+/// The Sommerfeld numbers of working bearings (the plausibility warning's range; below it the
+/// equilibrium's failure is reported as a load beyond the film's capacity).
+pub const SOMMERFELD_RANGE: (f64, f64) = (1e-3, 50.0);
+
 /// A complete, validated bearing. Construct it with [`crate::config::BearingConfig::validate`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bearing {
@@ -98,7 +102,7 @@ pub struct Bearing {
     pub grid: Grid,
     /// The thermal model (`None`: isoviscous at `viscosity`). With it, `viscosity` is the
     /// reference: the viscosity at the supply temperature.
-    pub thermal: Option<crate::thermal::ThermalModel>,
+    pub thermal: Option<crate::lubricant::ThermalModel>,
 }
 
 impl Bearing {

@@ -41,6 +41,7 @@ pub mod error;
 pub mod film;
 pub mod flow;
 pub mod geometry;
+pub mod lubricant;
 pub mod model;
 pub mod palette;
 pub mod pivot;
@@ -51,6 +52,7 @@ pub mod rerun;
 #[cfg(feature = "ros2")]
 pub mod ros2;
 pub mod single_pad;
+pub mod statics;
 pub mod table_cache;
 pub mod thermal;
 

@@ -42,9 +42,7 @@ pub const MAX_PRESSURE: f64 = 20.7e6;
 /// Local film Reynolds number above which the Ng–Pan–Elrod fit is an extrapolation (module docs).
 pub const MAX_TURBULENT_REYNOLDS: f64 = 1e5;
 
-/// The Sommerfeld numbers of working bearings (tiltpad's range for the warning; below it the
-/// equilibrium's failure is reported as a load beyond the film's capacity).
-pub const SOMMERFELD_RANGE: (f64, f64) = (1e-3, 50.0);
+pub use crate::geometry::SOMMERFELD_RANGE;
 
 /// Viscosity [Pa s] above which no oil is (module docs).
 pub const MAX_VISCOSITY: f64 = 1.0;

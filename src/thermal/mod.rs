@@ -8,7 +8,7 @@
 //!   each pad's arc only. Along the arc `ρ c_p Q(θ) dT/dθ = dΦ/dθ`, with Q the circumferential
 //!   flow (streamers in a cavitated stretch) and Φ the viscous dissipation ([`crate::film::PadFlow`]).
 //!   Side leakage leaves at the local temperature.
-//! - **Viscosity** from the temperature by Walther's law ([`lubricant`]), fed back into Reynolds
+//! - **Viscosity** from the temperature by Walther's law ([`crate::lubricant`]), fed back into Reynolds
 //!   (conductances and the local Reynolds number of the turbulence model).
 //! - **Groove mixing** (Ettles' hot-oil carry-over, as in ROSS): a share λ of the upstream pad's
 //!   trailing-edge flow enters the next pad at its trailing-edge temperature, the rest of that
@@ -20,13 +20,11 @@
 //!   [`TOLERANCE`]. The equilibrium, coefficients and every later use of the films (time domain,
 //!   FMU) are at the converged field, frozen: a transient does not change it.
 
-pub mod lubricant;
-
-use crate::equilibrium::{Equilibrium, OperatingPoint, mechanical_equilibrium, mechanical_equilibrium_from};
 use crate::error::SolveError;
 use crate::film::CellFlows;
+pub use crate::lubricant::{Lubricant, PadTemperatures, ThermalModel, Walther};
 use crate::model::BearingModel;
-pub use lubricant::{Lubricant, Walther};
+use crate::statics::{Equilibrium, OperatingPoint, mechanical_equilibrium, mechanical_equilibrium_from};
 
 /// Convergence of the temperature field [K].
 pub const TOLERANCE: f64 = 1e-3;
@@ -79,41 +77,6 @@ impl Anderson {
             })
             .collect()
     }
-}
-
-/// The thermal model of a bearing (the validated `thermal` section).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ThermalModel {
-    pub lubricant: Lubricant,
-    /// Supply oil temperature [°C].
-    pub supply_temperature: f64,
-    /// Hot-oil carry-over coefficient λ in [0, 1].
-    pub mixing: f64,
-}
-
-impl ThermalModel {
-    /// The reference viscosity of the films: at the supply temperature [Pa s].
-    pub fn reference_viscosity(&self) -> f64 {
-        self.lubricant.viscosity(self.supply_temperature)
-    }
-}
-
-/// Temperatures of one pad [°C] and its effective viscosity.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct PadTemperatures {
-    /// Entering at the leading edge (after groove mixing).
-    pub inlet: f64,
-    /// The highest bulk film temperature.
-    pub max: f64,
-    /// At the trailing edge.
-    pub trailing_edge: f64,
-    /// The mean along the arc.
-    pub mean: f64,
-    /// The viscosity at the mean temperature [Pa s].
-    pub effective_viscosity: f64,
-    /// Heat the pad's oil carries away, ρ c_p (Q_out T_te + Σ Q_side T − Q_in T_in) [W]: in this
-    /// adiabatic model, the pad's power loss (to the film's mass balance).
-    pub heat_to_oil: f64,
 }
 
 /// The temperature along one pad: at its θ-faces and nodes (as the film's viscosity profile).

@@ -1,5 +1,7 @@
-//! The lubricant of the thermal model: viscosity against temperature (Walther, ASTM D341),
-//! density and specific heat.
+//! The thermal model's data: the lubricant (viscosity against temperature by Walther, ASTM D341,
+//! density and specific heat), the validated `thermal` section ([`ThermalModel`]) and the pad
+//! temperatures an equilibrium reports ([`PadTemperatures`]). Data only, below the film and the
+//! solvers (the THD fixed point is [`crate::thermal`]), so that the geometry can hold it.
 //!
 //! Walther's equation `log10 log10(ν + 0.7) = A − B log10 T` (ν in mm²/s, T in K) is the law of
 //! ASTM D341 for petroleum oils and the one oil datasheets are drawn with: two kinematic
@@ -120,4 +122,39 @@ mod tests {
         assert!(Walther::through("v", (40.0, 30.0), (45.0, 25.0)).is_err());
         assert!(Walther::through("v", (40.0, f64::NAN), (100.0, 5.0)).is_err());
     }
+}
+
+/// The thermal model of a bearing (the validated `thermal` section).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThermalModel {
+    pub lubricant: Lubricant,
+    /// Supply oil temperature [°C].
+    pub supply_temperature: f64,
+    /// Hot-oil carry-over coefficient λ in [0, 1].
+    pub mixing: f64,
+}
+
+impl ThermalModel {
+    /// The reference viscosity of the films: at the supply temperature [Pa s].
+    pub fn reference_viscosity(&self) -> f64 {
+        self.lubricant.viscosity(self.supply_temperature)
+    }
+}
+
+/// Temperatures of one pad [°C] and its effective viscosity.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PadTemperatures {
+    /// Entering at the leading edge (after groove mixing).
+    pub inlet: f64,
+    /// The highest bulk film temperature.
+    pub max: f64,
+    /// At the trailing edge.
+    pub trailing_edge: f64,
+    /// The mean along the arc.
+    pub mean: f64,
+    /// The viscosity at the mean temperature [Pa s].
+    pub effective_viscosity: f64,
+    /// Heat the pad's oil carries away, ρ c_p (Q_out T_te + Σ Q_side T − Q_in T_in) [W]: in this
+    /// adiabatic model, the pad's power loss (to the film's mass balance).
+    pub heat_to_oil: f64,
 }
