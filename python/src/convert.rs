@@ -59,15 +59,8 @@ pub fn load(cfg: &BearingConfig, arg: Option<&Bound<'_, PyAny>>) -> PyResult<[f6
 }
 
 pub fn model_kind(name: &str) -> PyResult<ModelKind> {
-    match name {
-        "nonlinear" => Ok(ModelKind::Nonlinear),
-        "kc" => Ok(ModelKind::Kc),
-        "synchronous" => Ok(ModelKind::Synchronous),
-        "tabulated" => Ok(ModelKind::Tabulated),
-        other => {
-            Err(input_error(InputError::new("model", format!("{other:?}"), "\"nonlinear\", \"kc\", \"synchronous\" or \"tabulated\"")))
-        }
-    }
+    ModelKind::from_name(name)
+        .ok_or_else(|| input_error(InputError::new("model", format!("{name:?}"), ModelKind::allowed_names())))
 }
 
 pub fn integrator(name: &str) -> PyResult<IntegratorKind> {

@@ -93,7 +93,7 @@ impl NativeSimulation {
     #[new]
     #[pyo3(signature = (bearing, model="nonlinear", speed_rpm=None, speed_profile=None, load=None, rotor=None,
                         mass=None, unbalance=None, cross_coupling=None, forces=Vec::new(), external=None,
-                        rtol=1e-6, integrator="ros34pw2", element=false))]
+                        rtol=tiltpad::dynamics::DEFAULT_RTOL, integrator="ros34pw2", element=false))]
     fn new(
         py: Python<'_>,
         bearing: &NativeBearing,

@@ -77,7 +77,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1e-4)]
     pub output_interval: f64,
     /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = crate::dynamics::DEFAULT_RTOL)]
     pub rtol: f64,
     /// The time integrator.
     #[arg(long, value_enum, default_value_t = IntegratorChoice::Ros34pw2)]

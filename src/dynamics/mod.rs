@@ -33,7 +33,7 @@ use std::sync::Arc;
 
 pub use bearing::tabulated::{NoStore, TableGrid, TableStore, TabulationReport};
 pub use bearing::{BearingOutput, ModelKind, PadRates};
-pub use integrator::{IntegratorKind, Tolerances};
+pub use integrator::{DEFAULT_RTOL, IntegratorKind, Tolerances};
 pub use rotor::{Rotor, RotorConfig, RotorKind};
 pub use speed::SpeedProfile;
 

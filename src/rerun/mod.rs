@@ -80,13 +80,9 @@ const COLORS: [[u8; 3]; 3] = [[200, 200, 200], [150, 70, 200], [240, 228, 66]];
 
 /// A run's colour: a model's own (see [`crate::palette`]), else by its place.
 fn run_colour(name: &str, k: usize) -> [u8; 3] {
-    use crate::dynamics::ModelKind;
-    match name {
-        "nonlinear" => crate::palette::model_colour(ModelKind::Nonlinear),
-        "kc" => crate::palette::model_colour(ModelKind::Kc),
-        "synchronous" => crate::palette::model_colour(ModelKind::Synchronous),
-        "tabulated" => crate::palette::model_colour(ModelKind::Tabulated),
-        _ => COLORS[k % COLORS.len()],
+    match crate::dynamics::ModelKind::from_name(name) {
+        Some(kind) => crate::palette::model_colour(kind),
+        None => COLORS[k % COLORS.len()],
     }
 }
 

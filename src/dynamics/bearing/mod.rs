@@ -39,6 +39,33 @@ pub enum ModelKind {
     Tabulated,
 }
 
+impl ModelKind {
+    /// Every model, in the order users meet them.
+    pub const ALL: [ModelKind; 4] = [ModelKind::Nonlinear, ModelKind::Kc, ModelKind::Synchronous, ModelKind::Tabulated];
+
+    /// The name a model goes by in files, flags and keyword arguments (serde's too).
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Nonlinear => "nonlinear",
+            ModelKind::Kc => "kc",
+            ModelKind::Synchronous => "synchronous",
+            ModelKind::Tabulated => "tabulated",
+        }
+    }
+
+    /// The model of a [`name`](Self::name).
+    pub fn from_name(name: &str) -> Option<ModelKind> {
+        ModelKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// "\"nonlinear\", \"kc\", \"synchronous\" or \"tabulated\"": the allowed names, for errors.
+    pub fn allowed_names() -> String {
+        let quoted: Vec<String> = ModelKind::ALL.iter().map(|k| format!("\"{}\"", k.name())).collect();
+        let (last, rest) = quoted.split_last().expect("models");
+        format!("{} or {last}", rest.join(", "))
+    }
+}
+
 /// Bearing output of one evaluation.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BearingOutput {

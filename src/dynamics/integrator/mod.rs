@@ -52,9 +52,13 @@ pub struct Tolerances {
     pub max_evaluations: usize,
 }
 
+/// The default relative tolerance of every path (CLI, FMU, ROS 2, Python): the accuracy tests of
+/// `tests/time_domain.rs` hold at it.
+pub const DEFAULT_RTOL: f64 = 1e-6;
+
 impl Default for Tolerances {
     fn default() -> Self {
-        Tolerances { rtol: 1e-6, min_step: 1e-12, max_step: 1e-3, max_evaluations: 2_000_000 }
+        Tolerances { rtol: DEFAULT_RTOL, min_step: 1e-12, max_step: 1e-3, max_evaluations: 2_000_000 }
     }
 }
 
