@@ -655,6 +655,11 @@ fn output_value(o: &Outputs, out: Output, pad: usize, clearance: f64) -> f64 {
     }
 }
 
+/// Where the tabulated model keeps its tables: the same directory as the CLI's.
+fn table_store() -> std::sync::Arc<dyn tiltpad::dynamics::TableStore> {
+    std::sync::Arc::new(tiltpad::table_cache::DiskStore::default_place())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -695,9 +700,4 @@ mod tests {
             [14.0, 15.0, 16.0, 17.0]
         );
     }
-}
-
-/// Where the tabulated model keeps its tables: the same directory as the CLI's.
-fn table_store() -> std::sync::Arc<dyn tiltpad::dynamics::TableStore> {
-    std::sync::Arc::new(tiltpad::table_cache::DiskStore::default_place())
 }

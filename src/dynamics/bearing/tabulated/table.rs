@@ -604,7 +604,7 @@ mod tests {
                 }
                 t.interpolate(&q, OMEGA).unwrap()
             };
-            let step = if i < 2 { h } else { h };
+            let step = h;
             let (p, m) = (shifted(step), shifted(-step));
             let unit = if i < 2 { 1.0 } else { t.couette(OMEGA) };
             let fd_r = (p.fr - m.fr) / (2.0 * step * unit);
