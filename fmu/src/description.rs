@@ -5,7 +5,8 @@ use std::fmt::Write;
 
 use crate::logger::LOG_CATEGORIES;
 use crate::variables::{
-    Causality, Coupling, Field, INTEGRATOR_TYPE, MODEL_TYPE, Setup, Type, UNITS, Variable, Version, dependencies, table,
+    Causality, Continuous, Coupling, Field, INTEGRATOR_TYPE, MODEL_TYPE, Setup, Type, UNITS, Variable, Version,
+    dependencies, table,
 };
 
 /// The modelIdentifier: the binary is `binaries/<platform>/tiltpad.so`.
@@ -95,6 +96,7 @@ fn causality(c: Causality) -> &'static str {
         Causality::Parameter => "parameter",
         Causality::Input => "input",
         Causality::Output => "output",
+        Causality::Local => "local",
     }
 }
 
@@ -104,7 +106,7 @@ fn kind_attributes(v: &Variable) -> String {
         Causality::Independent => ("continuous", None),
         Causality::Parameter => ("fixed", Some("exact")),
         Causality::Input => (if v.ty == Type::Float { "continuous" } else { "discrete" }, None),
-        Causality::Output => ("continuous", Some("calculated")),
+        Causality::Output | Causality::Local => ("continuous", Some("calculated")),
     };
     let mut s = format!("causality=\"{}\" variability=\"{var}\"", causality(v.causality));
     if let Some(i) = init {
@@ -151,6 +153,19 @@ fn type_names(t: Type) -> (&'static str, &'static str) {
     }
 }
 
+/// The state a derivative belongs to, as its `derivative` attribute names it: the 1-based
+/// index of its ScalarVariable (FMI 2), its value reference (FMI 3).
+fn state_reference(setup: &Setup, vars: &[Variable], c: Continuous, pad: Option<usize>) -> usize {
+    let i = vars
+        .iter()
+        .position(|w| w.field == Field::Output(c.output()) && w.pad == pad)
+        .expect("every state is an output of the table");
+    match setup.version {
+        Version::Fmi2 => i + 1,
+        Version::Fmi3 => vars[i].vr as usize,
+    }
+}
+
 /// The generated modelDescription.xml.
 pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> String {
     let vars = table(setup);
@@ -162,8 +177,15 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
         Version::Fmi2 => {
             let _ = writeln!(
                 out,
-                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{name}\" guid=\"{guid}\" description=\"{desc}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">"
+                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{name}\" guid=\"{guid}\" description=\"{desc}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"{}\">",
+                usize::from(setup.model_exchange)
             );
+            if setup.model_exchange {
+                let _ = writeln!(
+                    out,
+                    "  <ModelExchange modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" completedIntegratorStepNotNeeded=\"true\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>"
+                );
+            }
             let _ = writeln!(
                 out,
                 "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"true\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>"
@@ -174,6 +196,12 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
                 out,
                 "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{name}\" instantiationToken=\"{guid}\" description=\"{desc}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\">"
             );
+            if setup.model_exchange {
+                let _ = writeln!(
+                    out,
+                    "  <ModelExchange modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"false\" providesPerElementDependencies=\"false\" needsCompletedIntegratorStep=\"false\" providesEvaluateDiscreteStates=\"false\"/>"
+                );
+            }
             let _ = writeln!(
                 out,
                 "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"false\" providesPerElementDependencies=\"false\" canHandleVariableCommunicationStepSize=\"true\" maxOutputDerivativeOrder=\"0\" providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\" providesEvaluateDiscreteStates=\"false\"/>"
@@ -193,7 +221,10 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
     for v in &vars {
         let kind = kind_attributes(v);
         let d = escape(&v.description);
-        let t = type_attributes(v);
+        let mut t = type_attributes(v);
+        if let Field::Derivative(c) = v.field {
+            let _ = write!(t, " derivative=\"{}\"", state_reference(setup, &vars, c, v.pad));
+        }
         match setup.version {
             Version::Fmi2 if v.ty == Type::Str => {
                 let _ = writeln!(
@@ -238,6 +269,9 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
     out.push_str("  </ModelVariables>\n  <ModelStructure>\n");
     let outputs: Vec<(usize, &Variable)> =
         vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
+    // In the order of the host's state vector (the table's).
+    let derivatives: Vec<(usize, &Variable)> =
+        vars.iter().enumerate().filter(|(_, v)| matches!(v.field, Field::Derivative(_))).collect();
     let deps_of = |v: &Variable| -> Vec<String> {
         let d = match v.field {
             Field::Output(o) => dependencies(setup, o),
@@ -262,8 +296,16 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
                     d.join(" ")
                 );
             }
-            out.push_str("    </Outputs>\n    <InitialUnknowns>\n");
-            for (i, _) in &outputs {
+            out.push_str("    </Outputs>\n");
+            if !derivatives.is_empty() {
+                out.push_str("    <Derivatives>\n");
+                for (i, _) in &derivatives {
+                    let _ = writeln!(out, "      <Unknown index=\"{}\"/>", i + 1);
+                }
+                out.push_str("    </Derivatives>\n");
+            }
+            out.push_str("    <InitialUnknowns>\n");
+            for (i, _) in outputs.iter().chain(&derivatives) {
                 let _ = writeln!(out, "      <Unknown index=\"{}\"/>", i + 1);
             }
             out.push_str("    </InitialUnknowns>\n");
@@ -279,8 +321,14 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
                     d.join(" ")
                 );
             }
-            for (_, v) in &outputs {
+            for (_, v) in &derivatives {
+                let _ = writeln!(out, "    <ContinuousStateDerivative valueReference=\"{}\"/>", v.vr);
+            }
+            for (_, v) in outputs.iter().chain(&derivatives) {
                 let _ = writeln!(out, "    <InitialUnknown valueReference=\"{}\"/>", v.vr);
+            }
+            for v in vars.iter().filter(|v| v.field == Field::FilmLimitMargin) {
+                let _ = writeln!(out, "    <EventIndicator valueReference=\"{}\"/>", v.vr);
             }
         }
     }

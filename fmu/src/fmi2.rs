@@ -1,5 +1,5 @@
-//! The FMI 2.0 co-simulation C ABI: all 34 functions (the 25 common ones and the 9 of
-//! co-simulation). Each one converts C types and calls the shared layer in `instance`, inside
+//! The FMI 2.0 C ABI: all 44 functions (the 25 common ones, the 9 of co-simulation and the 10 of
+//! Model Exchange). Each one converts C types and calls the shared layer in `instance`, inside
 //! the guard of `guard`.
 //!
 //! # Safety
@@ -12,6 +12,7 @@
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+use crate::exchange::Quantity;
 use crate::guard::{c_str, get_values, guarded, set_values, slice, slice_mut};
 use crate::instance::{Experiment, Instance, Phase};
 use crate::logger::{ERROR, Fmi2Logger, Logger, LoggerFn, Status};
@@ -31,6 +32,7 @@ pub struct CallbackFunctions {
     pub component_environment: *mut c_void,
 }
 
+const MODEL_EXCHANGE: c_int = 0;
 const CO_SIMULATION: c_int = 1;
 const DO_STEP_STATUS: c_int = 0;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
@@ -68,11 +70,13 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let name = unsafe { c_str(name) };
         let callback = f.logger.map_or(LoggerFn::None, LoggerFn::Fmi2);
         let log = Logger::new(callback, f.component_environment, name.unwrap_or("?"), logging_on != 0);
-        if fmu_type != CO_SIMULATION {
+        if fmu_type != CO_SIMULATION && fmu_type != MODEL_EXCHANGE {
             log.log(
                 Status::Error,
                 ERROR,
-                "fmi2Instantiate: this FMU supports co-simulation only (fmuType must be fmi2CoSimulation)",
+                &format!(
+                    "fmi2Instantiate: fmuType = {fmu_type}; allowed: {MODEL_EXCHANGE} (fmi2ModelExchange) or {CO_SIMULATION} (fmi2CoSimulation)"
+                ),
             );
             return None;
         }
@@ -80,7 +84,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Some(uri) => resource_path(uri, FMI2_ARGUMENT),
             None => Err(format!("{FMI2_ARGUMENT} is NULL")),
         };
-        Instance::create(Version::Fmi2, name, unsafe { c_str(guid) }, resources, log)
+        Instance::create(Version::Fmi2, name, unsafe { c_str(guid) }, resources, log, fmu_type == MODEL_EXCHANGE)
     }));
     match made {
         Ok(Some(inst)) => Box::into_raw(inst) as Component,
@@ -526,4 +530,166 @@ pub unsafe extern "C" fn fmi2GetStringStatus(c: Component, kind: c_int, value: *
             Err::<*const c_char, _>(format!("status kind {kind}: nothing is pending"))
         })
     }
+}
+
+// Model Exchange (FMI 2.0.4 section 3.2): the shared layer's `exchange` functions.
+
+/// # Safety
+/// See the module's contract.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: Component) -> c_int {
+    let f = "fmi2EnterEventMode";
+    unsafe { guarded(c, f, |inst| inst.enter_event_mode(f)) }
+}
+
+/// fmi2EventInfo.
+#[repr(C)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: c_int,
+    pub terminate_simulation: c_int,
+    pub nominals_of_continuous_states_changed: c_int,
+    pub values_of_continuous_states_changed: c_int,
+    pub next_event_time_defined: c_int,
+    pub next_event_time: f64,
+}
+
+/// # Safety
+/// See the module's contract; `info` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Component, info: *mut EventInfo) -> c_int {
+    let f = "fmi2NewDiscreteStates";
+    unsafe {
+        guarded(c, f, |inst| {
+            if info.is_null() {
+                return inst.error(&format!("{f}: fmi2EventInfo is NULL"));
+            }
+            match inst.new_discrete_states(f) {
+                Ok(u) => {
+                    // SAFETY: non-null, the host's struct (the contract above).
+                    *info = EventInfo {
+                        new_discrete_states_needed: 0,
+                        terminate_simulation: c_int::from(u.terminate),
+                        nominals_of_continuous_states_changed: 0,
+                        values_of_continuous_states_changed: 0,
+                        next_event_time_defined: 0,
+                        next_event_time: 0.0,
+                    };
+                    Status::Ok
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// See the module's contract.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> c_int {
+    let f = "fmi2EnterContinuousTimeMode";
+    unsafe { guarded(c, f, |inst| inst.enter_continuous_time_mode(f)) }
+}
+
+/// # Safety
+/// See the module's contract; `enter_event_mode` and `terminate` are NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: Component,
+    _no_set_prior: c_int,
+    enter_event_mode: *mut c_int,
+    terminate: *mut c_int,
+) -> c_int {
+    let f = "fmi2CompletedIntegratorStep";
+    unsafe {
+        guarded(c, f, |inst| {
+            if enter_event_mode.is_null() || terminate.is_null() {
+                return inst.error(&format!("{f}: enterEventMode or terminateSimulation is NULL"));
+            }
+            match inst.completed_integrator_step(f) {
+                Ok(u) => {
+                    *enter_event_mode = 0;
+                    *terminate = c_int::from(u.terminate);
+                    Status::Ok
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// See the module's contract.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetTime(c: Component, time: f64) -> c_int {
+    let f = "fmi2SetTime";
+    unsafe { guarded(c, f, |inst| inst.set_time(f, time)) }
+}
+
+/// # Safety
+/// See the module's contract; `x` holds `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetContinuousStates(c: Component, x: *const f64, n: usize) -> c_int {
+    let f = "fmi2SetContinuousStates";
+    unsafe {
+        guarded(c, f, |inst| {
+            if n > inst.max_request() {
+                return inst.error(&format!("{f}: {n} states: this FMU has far fewer"));
+            }
+            match slice(x, n) {
+                Some(x) => inst.set_continuous_states(f, x),
+                None => inst.error(&format!("{f}: x is NULL")),
+            }
+        })
+    }
+}
+
+/// One of the state-vector reads into the host's array `out` of `n` values.
+unsafe fn read_continuous(c: Component, f: &str, what: Quantity, out: *mut f64, n: usize) -> c_int {
+    unsafe {
+        guarded(c, f, |inst| {
+            if n > inst.max_request() {
+                return inst.error(&format!("{f}: {n} values: this FMU has far fewer"));
+            }
+            if out.is_null() && n > 0 {
+                return inst.error(&format!("{f}: the array is NULL"));
+            }
+            match inst.get_continuous(f, what, n) {
+                Ok(values) => {
+                    if let Some(o) = slice_mut(out, n) {
+                        o.copy_from_slice(&values);
+                    }
+                    Status::Ok
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// See the module's contract; `derivatives` holds `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetDerivatives(c: Component, derivatives: *mut f64, n: usize) -> c_int {
+    unsafe { read_continuous(c, "fmi2GetDerivatives", Quantity::Derivatives, derivatives, n) }
+}
+
+/// # Safety
+/// See the module's contract; `indicators` holds `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetEventIndicators(c: Component, indicators: *mut f64, n: usize) -> c_int {
+    unsafe { read_continuous(c, "fmi2GetEventIndicators", Quantity::EventIndicators, indicators, n) }
+}
+
+/// # Safety
+/// See the module's contract; `x` holds `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetContinuousStates(c: Component, x: *mut f64, n: usize) -> c_int {
+    unsafe { read_continuous(c, "fmi2GetContinuousStates", Quantity::States, x, n) }
+}
+
+/// # Safety
+/// See the module's contract; `nominals` holds `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: Component, nominals: *mut f64, n: usize) -> c_int {
+    unsafe { read_continuous(c, "fmi2GetNominalsOfContinuousStates", Quantity::Nominals, nominals, n) }
 }

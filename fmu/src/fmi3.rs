@@ -1,6 +1,7 @@
-//! The FMI 3.0 C ABI: all 75 functions of fmi3Functions.h. Co-simulation is implemented; Model
-//! Exchange, Scheduled Execution, clocks, configuration mode and event mode log why they are not
-//! available and return fmi3Error (they are declared absent in modelDescription.xml).
+//! The FMI 3.0 C ABI: all 75 functions of fmi3Functions.h. Co-simulation and (journal FMUs with
+//! massless pads) Model Exchange are implemented; Scheduled Execution, clocks, configuration
+//! mode and co-simulation's event mode log why they are not available and return fmi3Error
+//! (they are declared absent in modelDescription.xml).
 //!
 //! # Safety
 //!
@@ -13,6 +14,7 @@
 use std::ffi::{c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+use crate::exchange::Quantity;
 use crate::guard::{c_str, get_values, guarded, set_values, slice, slice_mut};
 use crate::instance::{Experiment, Instance};
 use crate::logger::{ERROR, Fmi3Logger, Logger, LoggerFn, Status};
@@ -71,18 +73,31 @@ unsafe fn refuse_instantiation(logger: Option<Fmi3Logger>, env: *mut c_void, nam
 }
 
 /// # Safety
-/// `name` is NULL or a NUL-terminated string; `logger` and `env` are the host's.
+/// `name`, `token` and `resources` are NULL or NUL-terminated strings; `logger` and `env` are
+/// the host's, valid for the instance's life.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     name: *const c_char,
-    _token: *const c_char,
-    _resources: *const c_char,
+    token: *const c_char,
+    resources: *const c_char,
     _visible: Bool,
-    _logging_on: Bool,
+    logging_on: Bool,
     env: *mut c_void,
     logger: Option<Fmi3Logger>,
 ) -> Inst {
-    unsafe { refuse_instantiation(logger, env, name, "fmi3InstantiateModelExchange") }
+    let made = catch_unwind(AssertUnwindSafe(|| {
+        let name = unsafe { c_str(name) };
+        let log = Logger::new(logger.map_or(LoggerFn::None, LoggerFn::Fmi3), env, name.unwrap_or("?"), logging_on != 0);
+        let resources = match unsafe { c_str(resources) } {
+            Some(p) => resource_path(p, FMI3_ARGUMENT),
+            None => Err(format!("{FMI3_ARGUMENT} is NULL: the FMU needs its resources/ folder")),
+        };
+        Instance::create(Version::Fmi3, name, unsafe { c_str(token) }, resources, log, true)
+    }));
+    match made {
+        Ok(Some(inst)) => Box::into_raw(inst) as Inst,
+        _ => std::ptr::null_mut(),
+    }
 }
 
 /// # Safety
@@ -118,7 +133,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             Some(p) => resource_path(p, FMI3_ARGUMENT),
             None => Err(format!("{FMI3_ARGUMENT} is NULL: the FMU needs its resources/ folder")),
         };
-        Instance::create(Version::Fmi3, name, unsafe { c_str(token) }, resources, log)
+        Instance::create(Version::Fmi3, name, unsafe { c_str(token) }, resources, log, false)
     }));
     match made {
         Ok(Some(inst)) => Box::into_raw(inst) as Inst,
@@ -598,19 +613,7 @@ not_provided! {
     fmi3SetShiftDecimal(vr: *const Vr, n: usize, shifts: *const f64) "this FMU has no clocks";
     fmi3SetShiftFraction(vr: *const Vr, n: usize, counters: *const u64, resolutions: *const u64) "this FMU has no clocks";
     fmi3ActivateModelPartition(clock: Vr, time: f64) "this FMU has no clocks";
-    fmi3EnterEventMode() "event mode is not supported (hasEventMode = false)";
-    fmi3EvaluateDiscreteStates() "this FMU has no discrete states";
-    fmi3UpdateDiscreteStates(a: *mut Bool, b: *mut Bool, c: *mut Bool, d: *mut Bool, e: *mut Bool, f: *mut f64) "event mode is not supported (hasEventMode = false)";
-    fmi3EnterContinuousTimeMode() "model exchange is not supported";
-    fmi3CompletedIntegratorStep(a: Bool, b: *mut Bool, c: *mut Bool) "model exchange is not supported";
-    fmi3SetTime(t: f64) "model exchange is not supported";
-    fmi3SetContinuousStates(x: *const f64, n: usize) "model exchange is not supported";
-    fmi3GetContinuousStateDerivatives(x: *mut f64, n: usize) "model exchange is not supported";
-    fmi3GetEventIndicators(x: *mut f64, n: usize) "model exchange is not supported";
-    fmi3GetContinuousStates(x: *mut f64, n: usize) "model exchange is not supported";
-    fmi3GetNominalsOfContinuousStates(x: *mut f64, n: usize) "model exchange is not supported";
-    fmi3GetNumberOfEventIndicators(n: *mut usize) "model exchange is not supported";
-    fmi3GetNumberOfContinuousStates(n: *mut usize) "model exchange is not supported";
+    fmi3EvaluateDiscreteStates() "this FMU has no discrete states (providesEvaluateDiscreteStates = false)";
     fmi3EnterStepMode() "without event mode the FMU is in step mode after fmi3ExitInitializationMode";
     fmi3GetOutputDerivatives(vr: *const Vr, n: usize, orders: *const i32, values: *mut f64, nv: usize) "not provided (maxOutputDerivativeOrder = 0)";
 }
@@ -647,4 +650,194 @@ pub unsafe extern "C" fn fmi3DoStep(
             s
         })
     }
+}
+
+// Model Exchange (FMI 3.0 section 3): the shared layer's `exchange` functions.
+
+/// # Safety
+/// See the module's contract.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3EnterEventMode(inst: Inst) -> c_int {
+    let f = "fmi3EnterEventMode";
+    unsafe { guarded(inst, f, |i| i.enter_event_mode(f)) }
+}
+
+/// # Safety
+/// See the module's contract; the six output arguments are NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+    inst: Inst,
+    discrete_states_need_update: *mut Bool,
+    terminate: *mut Bool,
+    nominals_changed: *mut Bool,
+    values_changed: *mut Bool,
+    next_event_time_defined: *mut Bool,
+    next_event_time: *mut f64,
+) -> c_int {
+    let f = "fmi3UpdateDiscreteStates";
+    unsafe {
+        guarded(inst, f, |i| {
+            let flags =
+                [discrete_states_need_update, terminate, nominals_changed, values_changed, next_event_time_defined];
+            if flags.iter().any(|p| p.is_null()) || next_event_time.is_null() {
+                return i.error(&format!("{f}: an output argument is NULL"));
+            }
+            match i.new_discrete_states(f) {
+                Ok(u) => {
+                    // SAFETY: checked non-null above; the host owns these.
+                    for p in flags {
+                        *p = 0;
+                    }
+                    *terminate = Bool::from(u.terminate);
+                    *next_event_time = 0.0;
+                    Status::Ok
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// See the module's contract.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(inst: Inst) -> c_int {
+    let f = "fmi3EnterContinuousTimeMode";
+    unsafe { guarded(inst, f, |i| i.enter_continuous_time_mode(f)) }
+}
+
+/// # Safety
+/// See the module's contract; `enter_event_mode` and `terminate` are NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+    inst: Inst,
+    _no_set_prior: Bool,
+    enter_event_mode: *mut Bool,
+    terminate: *mut Bool,
+) -> c_int {
+    let f = "fmi3CompletedIntegratorStep";
+    unsafe {
+        guarded(inst, f, |i| {
+            if enter_event_mode.is_null() || terminate.is_null() {
+                return i.error(&format!("{f}: enterEventMode or terminateSimulation is NULL"));
+            }
+            match i.completed_integrator_step(f) {
+                Ok(u) => {
+                    *enter_event_mode = 0;
+                    *terminate = Bool::from(u.terminate);
+                    Status::Ok
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// See the module's contract.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetTime(inst: Inst, time: f64) -> c_int {
+    let f = "fmi3SetTime";
+    unsafe { guarded(inst, f, |i| i.set_time(f, time)) }
+}
+
+/// # Safety
+/// See the module's contract; `x` holds `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetContinuousStates(inst: Inst, x: *const f64, n: usize) -> c_int {
+    let f = "fmi3SetContinuousStates";
+    unsafe {
+        guarded(inst, f, |i| {
+            if n > i.max_request() {
+                return i.error(&format!("{f}: {n} states: this FMU has far fewer"));
+            }
+            match slice(x, n) {
+                Some(x) => i.set_continuous_states(f, x),
+                None => i.error(&format!("{f}: continuousStates is NULL")),
+            }
+        })
+    }
+}
+
+/// One of the state-vector reads into the host's array `out` of `n` values.
+unsafe fn read_continuous(inst: Inst, f: &str, what: Quantity, out: *mut f64, n: usize) -> c_int {
+    unsafe {
+        guarded(inst, f, |i| {
+            if n > i.max_request() {
+                return i.error(&format!("{f}: {n} values: this FMU has far fewer"));
+            }
+            if out.is_null() && n > 0 {
+                return i.error(&format!("{f}: the array is NULL"));
+            }
+            match i.get_continuous(f, what, n) {
+                Ok(values) => {
+                    if let Some(o) = slice_mut(out, n) {
+                        o.copy_from_slice(&values);
+                    }
+                    Status::Ok
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// See the module's contract; `derivatives` holds `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(inst: Inst, derivatives: *mut f64, n: usize) -> c_int {
+    unsafe { read_continuous(inst, "fmi3GetContinuousStateDerivatives", Quantity::Derivatives, derivatives, n) }
+}
+
+/// # Safety
+/// See the module's contract; `indicators` holds `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetEventIndicators(inst: Inst, indicators: *mut f64, n: usize) -> c_int {
+    unsafe { read_continuous(inst, "fmi3GetEventIndicators", Quantity::EventIndicators, indicators, n) }
+}
+
+/// # Safety
+/// See the module's contract; `x` holds `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetContinuousStates(inst: Inst, x: *mut f64, n: usize) -> c_int {
+    unsafe { read_continuous(inst, "fmi3GetContinuousStates", Quantity::States, x, n) }
+}
+
+/// # Safety
+/// See the module's contract; `nominals` holds `n` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(inst: Inst, nominals: *mut f64, n: usize) -> c_int {
+    unsafe { read_continuous(inst, "fmi3GetNominalsOfContinuousStates", Quantity::Nominals, nominals, n) }
+}
+
+/// The number of states (`states`) or event indicators into `n`.
+unsafe fn exchange_size(inst: Inst, f: &str, states: bool, n: *mut usize) -> c_int {
+    unsafe {
+        guarded(inst, f, |i| {
+            if n.is_null() {
+                return i.error(&format!("{f}: the output argument is NULL"));
+            }
+            match i.exchange_sizes(f) {
+                Ok((nx, nz)) => {
+                    *n = if states { nx } else { nz };
+                    Status::Ok
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// See the module's contract; `n` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(inst: Inst, n: *mut usize) -> c_int {
+    unsafe { exchange_size(inst, "fmi3GetNumberOfContinuousStates", true, n) }
+}
+
+/// # Safety
+/// See the module's contract; `n` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(inst: Inst, n: *mut usize) -> c_int {
+    unsafe { exchange_size(inst, "fmi3GetNumberOfEventIndicators", false, n) }
 }

@@ -19,6 +19,10 @@ pub enum Phase {
     Instantiated,
     Initialization,
     Stepping,
+    /// Model Exchange: discrete changes (the start, the film-limit event).
+    EventMode,
+    /// Model Exchange: the host integrates the continuous states.
+    ContinuousTime,
     /// A step stopped early (film collapse): state and outputs of the last good time.
     Discarded,
     Terminated,
@@ -59,7 +63,7 @@ pub struct Instance {
     pub start_time: f64,
     /// The time the last step reached as the host counts it (currentCommunicationPoint +
     /// communicationStepSize), with the model time it was reached at: see [`Instance::time`].
-    clock: Option<(f64, f64)>,
+    pub(crate) clock: Option<(f64, f64)>,
     pub stop_time: Option<f64>,
     /// The simulation requested termination (FMI 2 fmi2Terminated, FMI 3 terminateSimulation).
     pub terminated: bool,
@@ -107,6 +111,7 @@ impl Instance {
         token: Option<&str>,
         resources: Result<std::path::PathBuf, String>,
         log: Logger,
+        model_exchange: bool,
     ) -> Option<Box<Instance>> {
         let fail = |msg: String| {
             log.log(Status::Error, ERROR, &format!("instantiate: {msg}"));
@@ -143,10 +148,18 @@ impl Instance {
             }
             None => return fail(format!("{word} is NULL")),
         }
+        if model_exchange && !setup.model_exchange {
+            let why = match setup.coupling {
+                crate::variables::Coupling::Bearing => "a bearing FMU's journal is the host's input, not a state",
+                crate::variables::Coupling::Journal => "its pads have inertia or mass (rate states)",
+            };
+            return fail(format!("this FMU supports co-simulation only: {why}"));
+        }
         let vars = table(&setup);
         let by_vr = vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
         let total_values = vars.iter().map(|v| v.count).sum();
-        let model = Model::new(setup, cfg);
+        let mut model = Model::new(setup, cfg);
+        model.exchange = model_exchange;
         let inst = Box::new(Instance {
             version,
             guid,
@@ -165,7 +178,8 @@ impl Instance {
             strings: Vec::new(),
         });
         inst.event(&format!(
-            "instantiated: {} coupling, {} pads",
+            "instantiated for {}: {} coupling, {} pads",
+            if model_exchange { "Model Exchange" } else { "co-simulation" },
             inst.model.setup.coupling.name(),
             inst.model.setup.pads
         ));
@@ -200,13 +214,21 @@ impl Instance {
     pub fn get_phases(&self) -> &'static [Phase] {
         use Phase::*;
         match self.version {
-            Version::Fmi2 => &[Initialization, Stepping, Discarded, Terminated, Error],
-            Version::Fmi3 => &[Instantiated, Initialization, Stepping, Discarded, Terminated, Error],
+            Version::Fmi2 => &[Initialization, Stepping, EventMode, ContinuousTime, Discarded, Terminated, Error],
+            Version::Fmi3 => {
+                &[Instantiated, Initialization, Stepping, EventMode, ContinuousTime, Discarded, Terminated, Error]
+            }
         }
     }
 
     /// Where setters of parameters and inputs are allowed.
-    pub const SET_PHASES: &'static [Phase] = &[Phase::Instantiated, Phase::Initialization, Phase::Stepping];
+    pub const SET_PHASES: &'static [Phase] =
+        &[Phase::Instantiated, Phase::Initialization, Phase::Stepping, Phase::EventMode, Phase::ContinuousTime];
+
+    /// After ExitInitializationMode: parameters are fixed.
+    fn running(&self) -> bool {
+        matches!(self.phase, Phase::Stepping | Phase::EventMode | Phase::ContinuousTime)
+    }
 
     /// A getter or setter of a type this FMU has no variables of: an empty request follows the
     /// state machine like any other (Error where the call is not allowed), any other is an error.
@@ -299,7 +321,8 @@ impl Instance {
                 for w in &implausible {
                     self.warning(&format!("{func}: implausible input: {w}"));
                 }
-                self.phase = Phase::Stepping;
+                // Model Exchange starts in event mode (FMI 2.0.4 section 3.2.3, FMI 3.0 section 3.2).
+                self.phase = if self.model.exchange { Phase::EventMode } else { Phase::Stepping };
                 Status::Ok
             }
             Err(e) => self.error(&format!("{func}: initialisation failed: {e}")),
@@ -307,7 +330,7 @@ impl Instance {
     }
 
     pub fn terminate(&mut self, func: &str) -> Status {
-        if !self.allowed(func, &[Phase::Stepping, Phase::Discarded]) {
+        if !self.allowed(func, &[Phase::Stepping, Phase::EventMode, Phase::ContinuousTime, Phase::Discarded]) {
             return Status::Error;
         }
         self.model.flush_stream();
@@ -346,7 +369,7 @@ impl Instance {
         4 * self.total_values.max(1)
     }
 
-    fn variable(&self, vr: u32) -> Option<&Variable> {
+    pub(crate) fn variable(&self, vr: u32) -> Option<&Variable> {
         self.by_vr.get(&vr).map(|&i| &self.vars[i])
     }
 
@@ -416,7 +439,6 @@ impl Instance {
 
     /// Set values of the given type, checked as a whole: a refused call changes nothing.
     pub fn set(&mut self, func: &str, acc: Accessor, vrs: &[u32], values: &[f64]) -> Status {
-        use Phase::*;
         if !self.allowed(func, Self::SET_PHASES) {
             return Status::Error;
         }
@@ -437,7 +459,7 @@ impl Instance {
                 return self.error(&msg);
             }
             let refusal = match v.causality {
-                Causality::Parameter if self.phase == Stepping => {
+                Causality::Parameter if self.running() => {
                     Some(format!("{func}: {} is a fixed parameter: set it before ExitInitializationMode", v.name))
                 }
                 Causality::Parameter | Causality::Input => None,
@@ -493,7 +515,7 @@ impl Instance {
                 let msg = format!("{func}: {} is not a String", v.name);
                 return self.error(&msg);
             }
-            if self.phase == Phase::Stepping {
+            if self.running() {
                 let msg = format!("{func}: {} is a fixed parameter: set it before ExitInitializationMode", v.name);
                 return self.error(&msg);
             }
@@ -598,8 +620,12 @@ impl Instance {
     pub fn get_state(&mut self, func: &str) -> Result<FmuState, Status> {
         use Phase::*;
         let phases: &[Phase] = match self.version {
-            Version::Fmi2 => &[Instantiated, Initialization, Stepping, Discarded, Terminated, Error],
-            Version::Fmi3 => &[Instantiated, Initialization, Stepping, Discarded, Terminated],
+            Version::Fmi2 => {
+                &[Instantiated, Initialization, Stepping, EventMode, ContinuousTime, Discarded, Terminated, Error]
+            }
+            Version::Fmi3 => {
+                &[Instantiated, Initialization, Stepping, EventMode, ContinuousTime, Discarded, Terminated]
+            }
         };
         if !self.allowed(func, phases) {
             return Err(Status::Error);
@@ -646,7 +672,8 @@ impl Instance {
     /// state's parameters, so nothing of the failed one survives.
     pub fn set_state(&mut self, func: &str, s: &FmuState) -> Status {
         use Phase::*;
-        if !self.allowed(func, &[Instantiated, Initialization, Stepping, Discarded, Terminated, Error]) {
+        let phases = [Instantiated, Initialization, Stepping, EventMode, ContinuousTime, Discarded, Terminated, Error];
+        if !self.allowed(func, &phases) {
             return Status::Error;
         }
         if let Err(e) = self.check_state(s) {
@@ -672,6 +699,15 @@ impl Instance {
         }
         if s.phase == Phase::Error {
             return Err("a state in the Error phase is never saved (the phase before the error is)".into());
+        }
+        let exchange_phase = matches!(s.phase, Phase::EventMode | Phase::ContinuousTime);
+        let cosim_phase = matches!(s.phase, Phase::Stepping | Phase::Discarded);
+        if (exchange_phase && !self.model.exchange) || (cosim_phase && self.model.exchange) {
+            let this = if self.model.exchange { "Model Exchange" } else { "co-simulation" };
+            return Err(format!(
+                "a state in the {:?} phase belongs to another interface than this {this} instance",
+                s.phase
+            ));
         }
         if s.snapshot.state.is_none() && !matches!(s.phase, Phase::Instantiated | Phase::Initialization) {
             return Err(format!("a state in the {:?} phase holds its simulation's state", s.phase));
@@ -719,8 +755,11 @@ impl Instance {
         n_out: usize,
     ) -> Result<Vec<f64>, Status> {
         use Phase::*;
-        if !self.allowed(func, &[Initialization, Stepping, Discarded, Terminated]) {
+        if !self.allowed(func, &[Initialization, Stepping, EventMode, ContinuousTime, Discarded, Terminated]) {
             return Err(Status::Error);
+        }
+        if self.model.exchange && self.is_state_jacobian_request(knowns, unknowns) {
+            return self.state_directional_derivative(func, unknowns, knowns, seed, n_out);
         }
         let mut known = Vec::with_capacity(knowns.len().min(self.vars.len()));
         for &vr in knowns {

@@ -16,6 +16,7 @@
 //! from the very binary packed beside it.
 
 pub mod description;
+pub mod exchange;
 pub mod fmi2;
 pub mod fmi3;
 pub mod guard;

@@ -13,8 +13,8 @@ use tiltpad::dynamics::{
 
 use crate::values::{InputValues, Params, bad, check_value};
 use crate::variables::{
-    Coupling, Field, INTEGRATOR_TYPE, Input, MODEL_TYPE, Motion, Output, Param, RELATIVE_TOLERANCE_RANGE, Setup,
-    dependencies,
+    Continuous, Coupling, Field, INTEGRATOR_TYPE, Input, MODEL_TYPE, Motion, Output, Param, RELATIVE_TOLERANCE_RANGE,
+    Setup, dependencies,
 };
 
 /// Everything that shapes the future of an instance (FMU state).
@@ -65,6 +65,12 @@ pub struct Model {
     pending: bool,
     /// The force Jacobian at the current state (a host asks for it one column at a time).
     jacobian: Option<[[f64; 4]; 2]>,
+    /// Model Exchange: the state derivatives at the current state and inputs (a host reads
+    /// them one variable at a time, and after GetDerivatives): None when the state, the time or
+    /// the inputs changed since.
+    derivatives: Option<Vec<f64>>,
+    /// Instantiated for Model Exchange (the host integrates the state).
+    pub exchange: bool,
     /// `rerun_target` (empty: off). It shapes what is streamed, not the model's future, so it is
     /// not part of the FMU state.
     pub rerun_target: String,
@@ -89,6 +95,8 @@ impl Model {
             start_speed: 0.0,
             pending: false,
             jacobian: None,
+            derivatives: None,
+            exchange: false,
             rerun_target: String::new(),
             #[cfg(feature = "rerun")]
             stream: None,
@@ -97,7 +105,9 @@ impl Model {
 
     /// Back to the start values (FMI Reset).
     pub fn reset(&mut self) {
+        let exchange = self.exchange;
         *self = Model::new(self.setup.clone(), self.config.clone());
+        self.exchange = exchange;
     }
 
     /// Drop the simulation (parameters changed, or a new experiment).
@@ -137,11 +147,27 @@ impl Model {
     /// `Time` is the instance's and is left for it to fill in.
     pub fn get_many(&mut self, fields: &[(Field, usize)], out: &mut [f64]) -> Result<(), String> {
         let needs_outputs = fields.iter().any(|(f, _)| matches!(f, Field::Output(_)));
+        let needs_derivatives = fields.iter().any(|(f, _)| matches!(f, Field::Derivative(_)));
+        // After a host set the state (Model Exchange) the outputs are those of the state's
+        // evaluation, which the derivatives make.
+        let derivatives = if needs_derivatives || (needs_outputs && self.sim.is_some() && self.derivatives.is_none()) {
+            self.continuous_derivatives_if_exchanging(needs_derivatives)?
+        } else {
+            None
+        };
+        let margin = if fields.iter().any(|(f, _)| *f == Field::FilmLimitMargin) {
+            Some(self.film_limit_margin()?)
+        } else {
+            None
+        };
         let outputs = if needs_outputs { Some(self.simulation()?.outputs()) } else { None };
         let clearance = self.clearance;
+        let pads = self.setup.pads;
         for (o, &(f, pad)) in out.iter_mut().zip(fields) {
             *o = match (f, &outputs) {
                 (Field::Time, _) => 0.0,
+                (Field::Derivative(c), _) => derivatives.as_ref().ok_or("no derivatives")?[c.index(pad, pads)],
+                (Field::FilmLimitMargin, _) => margin.ok_or("no event indicator")?,
                 (Field::Param(p), _) => self.param(p).ok_or("rerun_target is a String")?,
                 (Field::Input(i), _) => self.input(i),
                 (Field::Output(out), Some(outs)) => output_value(outs, out, pad, clearance),
@@ -196,7 +222,9 @@ impl Model {
                     Input::ExternalForce(a) => i.external[a.index()] = v,
                     Input::Journal(m) => i.journal[m.index()] = v,
                 },
-                Field::Time | Field::Output(_) => return Err(format!("{name} cannot be set")),
+                Field::Time | Field::Output(_) | Field::Derivative(_) | Field::FilmLimitMargin => {
+                    return Err(format!("{name} cannot be set"));
+                }
             }
         }
         p.validate(&self.setup)?;
@@ -239,6 +267,7 @@ impl Model {
         if inputs_given || i != self.inputs {
             self.pending = true;
             self.jacobian = None;
+            self.derivatives = None;
         }
         self.params = p;
         self.inputs = i;
@@ -280,6 +309,7 @@ impl Model {
         }
         if self.pending {
             self.jacobian = None;
+            self.derivatives = None;
             if let Err(e) = self.apply_inputs(true) {
                 // The core kept the journal the film carries (a bearing element refuses to
                 // move it elsewhere): the inputs say so too, so that the instance stays readable.
@@ -384,6 +414,7 @@ impl Model {
     /// Advance `h` seconds of simulation time.
     pub fn step(&mut self, h: f64) -> Result<(), StepStop> {
         self.jacobian = None;
+        self.derivatives = None;
         if self.sim.is_none() {
             self.simulation().map_err(StepStop::Input)?;
         }
@@ -511,6 +542,7 @@ impl Model {
             self.started = snap.started;
             self.pending = true;
             self.jacobian = None;
+            self.derivatives = None;
             return Ok(());
         };
         let same_build = snap.params == self.params
@@ -552,6 +584,7 @@ impl Model {
         self.started = snap.started;
         self.pending = snap.pending;
         self.jacobian = None;
+        self.derivatives = None;
         Ok(())
     }
 
@@ -612,6 +645,112 @@ impl Model {
         let (plus, minus) = (plus?, minus.expect("evaluated when plus was")?);
         restored?;
         Ok((plus - minus) / (2.0 * h))
+    }
+}
+
+/// Model Exchange: the host integrates the state vector of `Simulation::continuous_states`
+/// (the order of [`Continuous::index`]); the simulation only evaluates it.
+impl Model {
+    /// The simulation, checked to be one a host can integrate (its inputs applied).
+    fn exchanging(&mut self) -> Result<&mut Simulation, String> {
+        if !self.exchange {
+            return Err("this instance was instantiated for co-simulation (Model Exchange functions need fmi2ModelExchange / fmi3InstantiateModelExchange)".into());
+        }
+        let sim = self.simulation()?;
+        sim.check_model_exchange().map_err(|e| format!("Model Exchange: {e}"))?;
+        Ok(sim)
+    }
+
+    /// The derivatives when this is a Model Exchange simulation (`required`: an error
+    /// otherwise), evaluated once per state (the outputs become the state's).
+    fn continuous_derivatives_if_exchanging(&mut self, required: bool) -> Result<Option<Vec<f64>>, String> {
+        if !required && !self.exchange {
+            return Ok(None);
+        }
+        self.continuous_derivatives().map(Some)
+    }
+
+    /// `dx/dt` at the current time, state and inputs.
+    pub fn continuous_derivatives(&mut self) -> Result<Vec<f64>, String> {
+        self.exchanging()?;
+        if let Some(d) = &self.derivatives {
+            return Ok(d.clone());
+        }
+        let sim = self.sim.as_mut().expect("built by exchanging");
+        let time = sim.state().time;
+        let d = sim
+            .continuous_derivatives()
+            .map_err(|e| format!("the film cannot carry the state at t = {time} s ({e})"))?;
+        self.derivatives = Some(d.clone());
+        Ok(d)
+    }
+
+    pub fn continuous_states(&mut self) -> Result<Vec<f64>, String> {
+        Ok(self.exchanging()?.continuous_states())
+    }
+
+    pub fn continuous_nominals(&mut self) -> Result<Vec<f64>, String> {
+        Ok(self.exchanging()?.continuous_nominals())
+    }
+
+    /// The names of the state vector's entries as the FMU names its variables.
+    pub fn continuous_names(&self) -> Vec<String> {
+        let pads = self.setup.pads;
+        let mut names = vec![String::new(); crate::variables::continuous_len(pads)];
+        let journal = ["journal_x", "journal_y", "journal_vx", "journal_vy"];
+        for c in Continuous::ALL {
+            for pad in 0..if c.per_pad() { pads } else { 1 } {
+                names[c.index(pad, pads)] = match c {
+                    Continuous::RotorAngle => "rotor_angle".into(),
+                    Continuous::Journal(m) => journal[m.index()].into(),
+                    Continuous::PadTilt => format!("pad_{}_tilt", pad + 1),
+                    Continuous::PadPivot => format!("pad_{}_pivot", pad + 1),
+                };
+            }
+        }
+        names
+    }
+
+    /// Take the host's state vector at model time `time` (nothing evaluated yet).
+    pub fn set_continuous_states(&mut self, time: f64, x: &[f64]) -> Result<(), String> {
+        let names = self.continuous_names();
+        let sim = self.exchanging()?;
+        let core_names = sim.continuous_names();
+        sim.set_continuous(time, x).map_err(|e| {
+            // The core names entries as state fields (pads[2].tilt): say the variable too.
+            let text = e.to_string();
+            let named = core_names.iter().zip(&names).find(|(core, _)| text.starts_with(core.as_str()));
+            match named {
+                Some((_, var)) => format!("{var}: {text}"),
+                None => text,
+            }
+        })?;
+        self.derivatives = None;
+        self.jacobian = None;
+        Ok(())
+    }
+
+    /// Set the model time alone.
+    pub fn set_time(&mut self, time: f64) -> Result<(), String> {
+        let sim = self.exchanging()?;
+        if sim.state().time != time {
+            sim.set_continuous_time(time).map_err(|e| e.to_string())?;
+            self.derivatives = None;
+            self.jacobian = None;
+        }
+        Ok(())
+    }
+
+    /// The event indicator: the film-limit margin [m] at the current state.
+    pub fn film_limit_margin(&mut self) -> Result<f64, String> {
+        Ok(self.exchanging()?.film_limit_margin())
+    }
+
+    /// `∂(dx/dt)/∂x` at the current state, row-major.
+    pub fn continuous_jacobian(&mut self) -> Result<Vec<f64>, String> {
+        let j = self.exchanging()?.continuous_jacobian().map_err(|e| e.to_string())?;
+        let n = j.nrows();
+        Ok((0..n).flat_map(|a| (0..n).map(move |b| (a, b))).map(|ab| j[ab]).collect())
     }
 }
 

@@ -63,6 +63,9 @@ pub fn setup_for(config_text: &str, coupling: Coupling, version: Version) -> Res
         pads: bearing.pads.len(),
         thermal: bearing.thermal.is_some(),
         pivot_parameter: cfg.has_uniform_linear_pivots(),
+        // Massless pads only: a pad with inertia or mass has rate states of its own, which the
+        // fixed state vector of Model Exchange does not hold.
+        model_exchange: coupling == Coupling::Journal && bearing.pad_inertia == 0.0 && bearing.pad_mass == 0.0,
         max_speed: limits.max_speed,
         max_force: limits.max_force,
         radius: bearing.radius,

@@ -43,6 +43,8 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    /// Model Exchange only: state derivatives and the event indicator's variable.
+    Local,
 }
 
 /// An enumeration type: its name in TypeDefinitions and its items `(value, name, description)`.
@@ -232,6 +234,63 @@ impl Output {
     }
 }
 
+/// A continuous state of a Model Exchange FMU: one of the outputs, integrated by the host.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Continuous {
+    RotorAngle,
+    Journal(Motion),
+    PadTilt,
+    PadPivot,
+}
+
+impl Continuous {
+    /// Every state, in the order of the host's state vector (the core's
+    /// `Simulation::continuous_states`: φ, journal, then all tilts, then all pivots).
+    pub const ALL: [Continuous; 7] = [
+        Continuous::RotorAngle,
+        Continuous::Journal(Motion::X),
+        Continuous::Journal(Motion::Y),
+        Continuous::Journal(Motion::Vx),
+        Continuous::Journal(Motion::Vy),
+        Continuous::PadTilt,
+        Continuous::PadPivot,
+    ];
+
+    /// The output variable that is this state.
+    pub fn output(self) -> Output {
+        match self {
+            Continuous::RotorAngle => Output::RotorAngle,
+            Continuous::Journal(m) => Output::Journal(m),
+            Continuous::PadTilt => Output::PadTilt,
+            Continuous::PadPivot => Output::PadPivot,
+        }
+    }
+
+    /// The state an output is (None: the output is no state).
+    pub fn of_output(o: Output) -> Option<Continuous> {
+        Continuous::ALL.into_iter().find(|c| c.output() == o)
+    }
+
+    pub fn per_pad(self) -> bool {
+        matches!(self, Continuous::PadTilt | Continuous::PadPivot)
+    }
+
+    /// Index in the host's state vector of pad `pad` (ignored for the others) of `pads`.
+    pub fn index(self, pad: usize, pads: usize) -> usize {
+        match self {
+            Continuous::RotorAngle => 0,
+            Continuous::Journal(m) => 1 + m.index(),
+            Continuous::PadTilt => 5 + pad,
+            Continuous::PadPivot => 5 + pads + pad,
+        }
+    }
+}
+
+/// Length of the host's state vector of a Model Exchange FMU with `pads` pads.
+pub fn continuous_len(pads: usize) -> usize {
+    5 + 2 * pads
+}
+
 /// What a variable is, independent of its FMI spelling.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Field {
@@ -239,12 +298,20 @@ pub enum Field {
     Param(Param),
     Input(Input),
     Output(Output),
+    /// Model Exchange: the time derivative of a state.
+    Derivative(Continuous),
+    /// Model Exchange: the event indicator, the minimum film less the limit where a run ends.
+    FilmLimitMargin,
 }
 
 impl Field {
     /// A value per pad (an array in FMI 3).
     pub fn per_pad(self) -> bool {
-        matches!(self, Field::Output(o) if o.per_pad())
+        match self {
+            Field::Output(o) => o.per_pad(),
+            Field::Derivative(c) => c.per_pad(),
+            _ => false,
+        }
     }
 
     pub fn causality(self) -> Causality {
@@ -253,6 +320,7 @@ impl Field {
             Field::Param(_) => Causality::Parameter,
             Field::Input(_) => Causality::Input,
             Field::Output(_) => Causality::Output,
+            Field::Derivative(_) | Field::FilmLimitMargin => Causality::Local,
         }
     }
 }
@@ -304,6 +372,10 @@ pub struct Setup {
     /// parameter. Hertz contact or per-pad pivots are taken from the file as they are.
     #[serde(default)]
     pub pivot_parameter: bool,
+    /// Model Exchange beside co-simulation: a journal FMU whose pads are massless (their rates
+    /// condensed, no rate states), so that the state vector is fixed (see `Continuous`).
+    #[serde(default)]
+    pub model_exchange: bool,
     /// Largest speed [rad/s] and force magnitude [N] the model accepts (from the bearing's
     /// size, see `tiltpad::dynamics::InputLimits`).
     pub max_speed: f64,
@@ -423,7 +495,7 @@ pub fn bounds(setup: &Setup, field: Field) -> (Option<f64>, Option<f64>) {
                 (Some(-v), Some(v))
             }
         },
-        Field::Time | Field::Output(_) => (None, None),
+        Field::Time | Field::Output(_) | Field::Derivative(_) | Field::FilmLimitMargin => (None, None),
     }
 }
 
@@ -438,6 +510,7 @@ pub const UNITS: &[(&str, [i32; 4], &[(&str, f64)])] = &[
     ("N/m", [1, 0, -2, 0], &[("MN/m", 1e-6)]),
     ("kg.m", [1, 1, 0, 0], &[("g.mm", 1e6)]),
     ("Pa", [1, -1, -2, 0], &[("MPa", 1e-6)]),
+    ("m/s2", [0, 1, -2, 0], &[]),
     ("Pa.s", [1, -1, -1, 0], &[("mPa.s", 1e3)]),
     ("W", [1, 2, -3, 0], &[("kW", 1e-3)]),
     ("m3/s", [0, 3, -1, 0], &[("l/min", 6e4)]),
@@ -729,7 +802,38 @@ fn rows(setup: &Setup) -> Vec<Row> {
     for row in &mut r {
         (row.min, row.max) = bounds(setup, row.field);
     }
+    if setup.model_exchange {
+        model_exchange_rows(&mut r);
+    }
     r
+}
+
+/// The Model Exchange rows, after all others (the co-simulation value references stay as they
+/// are): each state's derivative, named `der(state)` (its `name` here is the state's, which
+/// [`table`] wraps), in the order of the host's state vector, then the event indicator.
+fn model_exchange_rows(r: &mut Vec<Row>) {
+    let texts = [
+        ("rotor_angle", Some("rad/s"), "Rate of the rotor angle (the speed)"),
+        ("journal_x", Some("m/s"), "Rate of journal_x"),
+        ("journal_y", Some("m/s"), "Rate of journal_y"),
+        ("journal_vx", Some("m/s2"), "Journal acceleration along x"),
+        ("journal_vy", Some("m/s2"), "Journal acceleration along y"),
+        ("tilt", Some("rad/s"), "Pad tilt rate (massless pad: from its moment balance)"),
+        (
+            "pivot",
+            Some("m/s"),
+            "Pivot deflection rate (massless pad: from its radial force balance; 0 for rigid pivots)",
+        ),
+    ];
+    for (c, (name, unit, text)) in Continuous::ALL.into_iter().zip(texts) {
+        r.push(row(name, Field::Derivative(c), unit, text));
+    }
+    r.push(row(
+        "film_limit_margin",
+        Field::FilmLimitMargin,
+        Some("m"),
+        "Event indicator: the minimum film thickness less min_film_fraction of the pad clearance; where it falls through 0 the simulation ends (terminateSimulation)",
+    ));
 }
 
 fn enum_text(e: &Enumeration) -> String {
@@ -778,16 +882,19 @@ pub fn table(setup: &Setup) -> Vec<Variable> {
                 description,
             });
         };
+        // A derivative is named after its state: der(journal_x), der(pad_2_tilt), der(pad_tilt).
+        let named = |n: String| if matches!(r.field, Field::Derivative(_)) { format!("der({n})") } else { n };
         if r.field.per_pad() {
             if fmi3 {
-                push(format!("pad_{}", r.name), None, setup.pads, format!("{}, per pad", r.description));
+                push(named(format!("pad_{}", r.name)), None, setup.pads, format!("{}, per pad", r.description));
             } else {
                 for k in 0..setup.pads {
-                    push(format!("pad_{}_{}", k + 1, r.name), Some(k), 1, format!("{}, pad {}", r.description, k + 1));
+                    let name = named(format!("pad_{}_{}", k + 1, r.name));
+                    push(name, Some(k), 1, format!("{}, pad {}", r.description, k + 1));
                 }
             }
         } else {
-            push(r.name.to_string(), None, 1, r.description.clone());
+            push(named(r.name.to_string()), None, 1, r.description.clone());
         }
     }
     out

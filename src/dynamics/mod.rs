@@ -18,6 +18,7 @@
 //! change of the inputs restarts the integration from the current time.
 
 pub mod bearing;
+pub mod exchange;
 pub mod integrator;
 pub mod layout;
 pub mod linear;
