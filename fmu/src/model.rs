@@ -719,7 +719,7 @@ impl Model {
         sim.set_continuous(time, x).map_err(|e| {
             // The core names entries as state fields (pads[2].tilt): say the variable too.
             let text = e.to_string();
-            let named = core_names.iter().zip(&names).find(|(core, _)| text.starts_with(core.as_str()));
+            let named = core_names.iter().zip(&names).find(|(core, _)| text.contains(&format!("`{core}`")));
             match named {
                 Some((_, var)) => format!("{var}: {text}"),
                 None => text,

@@ -116,6 +116,18 @@ impl<'a> Fmu2<'a> {
     }
 
     pub fn try_new(u: &'a Unpacked, guid: &str, resources: &str) -> (Option<Self>, Vec<String>) {
+        Self::try_new_as(u, guid, resources, 1)
+    }
+
+    /// An instance for Model Exchange (`fmuType` 0), as [`new`](Self::new) makes one for
+    /// co-simulation.
+    pub fn try_model_exchange(u: &'a Unpacked) -> (Option<Self>, Vec<String>) {
+        let uri = format!("file://{}/resources", u.dir.display());
+        Self::try_new_as(u, &super::guid_of(&u.xml), &uri, 0)
+    }
+
+    /// `fmi2Instantiate` with `fmu_type` 0 (Model Exchange) or 1 (co-simulation).
+    pub fn try_new_as(u: &'a Unpacked, guid: &str, resources: &str, fmu_type: c_int) -> (Option<Self>, Vec<String>) {
         let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
         let cb = Box::new(Callbacks2 {
             logger: logger2,
@@ -127,7 +139,7 @@ impl<'a> Fmu2<'a> {
         let f: Symbol<Fmi2Instantiate> = unsafe { u.lib.get(b"fmi2Instantiate").unwrap() };
         let (name, guid, res) =
             (CString::new("test").unwrap(), CString::new(guid).unwrap(), CString::new(resources).unwrap());
-        let c = unsafe { f(name.as_ptr(), 1, guid.as_ptr(), res.as_ptr(), &*cb, 0, 0) };
+        let c = unsafe { f(name.as_ptr(), fmu_type, guid.as_ptr(), res.as_ptr(), &*cb, 0, 0) };
         let messages = log.lock().unwrap().clone();
         if c.is_null() { (None, messages) } else { (Some(Fmu2 { u, c, log, _callbacks: cb }), messages) }
     }
@@ -352,6 +364,27 @@ impl<'a> Fmu3<'a> {
         };
         let messages = log.lock().unwrap().clone();
         if c.is_null() { (None, messages) } else { (Some(Fmu3 { u, c, log }), messages) }
+    }
+
+    /// An instance for Model Exchange (`fmi3InstantiateModelExchange`).
+    pub fn new_model_exchange(u: &'a Unpacked) -> Self {
+        type Instantiate = unsafe extern "C" fn(
+            *const c_char,
+            *const c_char,
+            *const c_char,
+            bool,
+            bool,
+            *mut c_void,
+            extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
+        ) -> *mut c_void;
+        let log: Box<Log> = Box::new(Mutex::new(Vec::new()));
+        let f: Symbol<Instantiate> = unsafe { u.lib.get(b"fmi3InstantiateModelExchange").unwrap() };
+        let (name, token) = (CString::new("test3me").unwrap(), CString::new(super::guid_of(&u.xml)).unwrap());
+        let res = CString::new(format!("{}/resources/", u.dir.display())).unwrap();
+        let env = &*log as *const Log as *mut c_void;
+        let c = unsafe { f(name.as_ptr(), token.as_ptr(), res.as_ptr(), false, false, env, logger3) };
+        assert!(!c.is_null(), "{:?}", log.lock().unwrap());
+        Fmu3 { u, c, log }
     }
 
     pub fn new(u: &'a Unpacked) -> Self {
