@@ -67,6 +67,12 @@ fn fmus() -> Vec<(String, std::path::PathBuf, u8)> {
         common::unzip_stored(&fmu, &root);
         out.push((format!("{coupling}{version}"), root, version));
     }
+    // The journal FMUs once more as Model Exchange instances (the child's version argument is
+    // 10 + the FMI version for them).
+    for version in [2, 3] {
+        let root = out.iter().find(|f| f.0 == format!("journal{version}")).unwrap().1.clone();
+        out.push((format!("journal{version} Model Exchange"), root, 10 + version));
+    }
     out
 }
 
@@ -108,7 +114,7 @@ fn parent(first: u64, n: u64) {
     });
     let failures = failures.into_inner().unwrap();
     println!(
-        "fmu_fuzz: {n} sequences (seeds {first}..{}), {} calls ({} successful steps) on 4 FMUs in {:.1} s; {} failed",
+        "fmu_fuzz: {n} sequences (seeds {first}..{}), {} calls ({} successful steps) on 4 FMUs (6 interfaces) in {:.1} s; {} failed",
         first + n,
         calls.into_inner(),
         steps.into_inner(),
@@ -322,7 +328,7 @@ fn child(dir: &str, version: u8, from: u64, to: u64) {
     let dir = std::path::PathBuf::from(dir);
     let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();
     let guid = common::guid_of(&xml);
-    let platform = if version == 2 { "linux64" } else { "x86_64-linux" };
+    let platform = if version % 10 == 2 { "linux64" } else { "x86_64-linux" };
     // SAFETY: our own FMU library.
     let lib = unsafe { Library::new(dir.join(format!("binaries/{platform}/tiltpad.so"))).unwrap() };
     let vars = variables(&xml);
@@ -330,10 +336,10 @@ fn child(dir: &str, version: u8, from: u64, to: u64) {
     for seed in from..to {
         writeln!(out.lock(), "start {seed}").unwrap();
         out.lock().flush().unwrap();
-        let calls = if version == 2 {
-            sequence2(&lib, &dir, &guid, &vars, seed)
-        } else {
-            sequence3(&lib, &dir, &guid, &vars, seed)
+        let calls = match version {
+            2 => sequence2(&lib, &dir, &guid, &vars, seed),
+            3 => sequence3(&lib, &dir, &guid, &vars, seed),
+            v => sequence_exchange(&lib, &dir, &guid, &vars, seed, v - 10),
         };
         writeln!(out.lock(), "done {seed} {} {}", calls.0, calls.1).unwrap();
         if std::env::var_os("TILTPAD_FUZZ_TRACE").is_some() {
@@ -1143,4 +1149,420 @@ fn sequence3(
     unsafe { f!("fmi3FreeInstance" as unsafe extern "C" fn(*mut c_void))(c) };
     let steps = t.calls.iter().filter(|c| c.starts_with("DoStep(") && c.contains(") = 0")).count();
     (t.calls.len(), steps, t.calls)
+}
+
+/// Where a Model Exchange host believes the instance is (FMI 2.0.4 section 3.2.3, FMI 3.0
+/// section 3.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Me {
+    Instantiated,
+    Initialization,
+    Event,
+    Continuous,
+    Terminated,
+    Error,
+}
+
+/// A seeded Model Exchange call sequence on a journal FMU (FMI `version`): the mode changes in
+/// and out of order, SetTime, SetContinuousStates (good, wild, NaN, wrong counts), the four
+/// state-vector getters, CompletedIntegratorStep, directional derivatives of the derivatives,
+/// FMU states, DoStep (always refused), Terminate, Reset. Steps count the derivative
+/// evaluations that returned Ok.
+fn sequence_exchange(
+    lib: &Library,
+    dir: &std::path::Path,
+    guid: &str,
+    vars: &[Var],
+    seed: u64,
+    version: u8,
+) -> (usize, usize, Vec<String>) {
+    type Fn0 = unsafe extern "C" fn(*mut c_void) -> c_int;
+    type Vec_ = unsafe extern "C" fn(*mut c_void, *mut f64, usize) -> c_int;
+    type SetVec = unsafe extern "C" fn(*mut c_void, *const f64, usize) -> c_int;
+    type SetTime = unsafe extern "C" fn(*mut c_void, f64) -> c_int;
+    type Dd = unsafe extern "C" fn(*mut c_void, *const u32, usize, *const u32, usize, *const f64, *mut f64) -> c_int;
+    type Dd3 = unsafe extern "C" fn(
+        *mut c_void,
+        *const u32,
+        usize,
+        *const u32,
+        usize,
+        *const f64,
+        usize,
+        *mut f64,
+        usize,
+    ) -> c_int;
+    let fmi3 = version == 3;
+    let p = if fmi3 { "fmi3" } else { "fmi2" };
+    let sym = |n: &str| -> *const c_void { unsafe { *lib.get::<*const c_void>(n.as_bytes()).unwrap() } };
+    // SAFETY: each symbol has the FMI signature it is taken as.
+    let f0 = |n: &str| unsafe { std::mem::transmute::<*const c_void, Fn0>(sym(&format!("{p}{n}"))) };
+    let fv = |n: &str| unsafe { std::mem::transmute::<*const c_void, Vec_>(sym(&format!("{p}{n}"))) };
+    let mut r = Rng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ 0x4d45);
+    let mut t = Trace { seed, calls: Vec::new() };
+    let name = CString::new("fuzzme").unwrap();
+    let token = CString::new(guid).unwrap();
+    let callbacks = Callbacks2 {
+        logger: quiet2,
+        allocate: std::ptr::null(),
+        free: std::ptr::null(),
+        step_finished: std::ptr::null(),
+        env: std::ptr::null_mut(),
+    };
+    let c = if fmi3 {
+        type I3 = unsafe extern "C" fn(
+            *const c_char,
+            *const c_char,
+            *const c_char,
+            bool,
+            bool,
+            *mut c_void,
+            extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char),
+        ) -> *mut c_void;
+        let res = CString::new(format!("{}/resources/", dir.display())).unwrap();
+        let f = unsafe { std::mem::transmute::<*const c_void, I3>(sym("fmi3InstantiateModelExchange")) };
+        unsafe { f(name.as_ptr(), token.as_ptr(), res.as_ptr(), false, false, std::ptr::null_mut(), quiet3) }
+    } else {
+        let res = CString::new(format!("file://{}/resources", dir.display())).unwrap();
+        let f = unsafe { std::mem::transmute::<*const c_void, common::fmi::Fmi2Instantiate>(sym("fmi2Instantiate")) };
+        unsafe { f(name.as_ptr(), 0, token.as_ptr(), res.as_ptr(), &callbacks, 0, 0) }
+    };
+    if c.is_null() {
+        t.fail("Model Exchange instantiate failed");
+    }
+    let n = 15;
+    let derivative_vrs: Vec<u32> = vars.iter().filter(|v| v.name.starts_with("der(")).map(|v| v.vr).collect();
+    let state_vrs: Vec<u32> = ["rotor_angle", "journal_x", "journal_y", "journal_vx", "journal_vy"]
+        .iter()
+        .map(|s| vars.iter().find(|v| v.name == *s).unwrap().vr)
+        .collect();
+    let derivative_values: usize = derivative_vrs.iter().map(|vr| known(vars, *vr).unwrap().count).sum();
+    let mut phase = Me::Instantiated;
+    let mut time = 0.0;
+    let mut terminated = false;
+    // A wild state was set: the film may not carry it, and an evaluation may fail.
+    let mut wild = false;
+    let mut calls = 0;
+    let mut evaluations = 0;
+    let running = |ph: Me| matches!(ph, Me::Event | Me::Continuous);
+    for _ in 0..40 {
+        calls += 1;
+        // Mostly the path a host takes (so that continuous time is reached and exercised),
+        // else any call; after an error mostly Reset.
+        let action = match phase {
+            _ if !r.chance(0.65) => r.below(14),
+            Me::Instantiated => 0,
+            Me::Initialization => r.pick(&[1, 5, 7]),
+            Me::Event => r.pick(&[3, 4, 4, 6, 7]),
+            Me::Continuous => r.pick(&[5, 6, 6, 7, 7, 7, 8, 12, 13, 2]),
+            Me::Terminated | Me::Error => 11,
+        };
+        let (status, what, allowed, must_error);
+        match action {
+            0 => {
+                status = if fmi3 {
+                    type E3 = unsafe extern "C" fn(*mut c_void, bool, f64, f64, bool, f64) -> c_int;
+                    let f = unsafe { std::mem::transmute::<*const c_void, E3>(sym("fmi3EnterInitializationMode")) };
+                    unsafe { f(c, false, 0.0, 0.0, false, 0.0) }
+                } else {
+                    type Setup = unsafe extern "C" fn(*mut c_void, c_int, f64, f64, c_int, f64) -> c_int;
+                    let f = unsafe { std::mem::transmute::<*const c_void, Setup>(sym("fmi2SetupExperiment")) };
+                    let s = unsafe { f(c, 0, 0.0, 0.0, 0, 0.0) };
+                    if s == OK { unsafe { f0("EnterInitializationMode")(c) } } else { s }
+                };
+                what = "EnterInitializationMode";
+                (allowed, must_error) = (phase == Me::Instantiated, phase != Me::Instantiated);
+                if status == OK {
+                    phase = Me::Initialization;
+                }
+            }
+            1 => {
+                status = unsafe { f0("ExitInitializationMode")(c) };
+                what = "ExitInitializationMode";
+                (allowed, must_error) = (phase == Me::Initialization, phase != Me::Initialization);
+                if status == OK {
+                    phase = Me::Event;
+                }
+            }
+            2 => {
+                status = unsafe { f0("EnterEventMode")(c) };
+                what = "EnterEventMode";
+                (allowed, must_error) = (phase == Me::Continuous, phase != Me::Continuous);
+                if status == OK {
+                    phase = Me::Event;
+                }
+            }
+            3 => {
+                let mut flags = [7u8; 8];
+                let mut next = 0.0;
+                status = if fmi3 {
+                    type U3 = unsafe extern "C" fn(
+                        *mut c_void,
+                        *mut u8,
+                        *mut u8,
+                        *mut u8,
+                        *mut u8,
+                        *mut u8,
+                        *mut f64,
+                    ) -> c_int;
+                    let f = unsafe { std::mem::transmute::<*const c_void, U3>(sym("fmi3UpdateDiscreteStates")) };
+                    let [a, b, cc, d, e, ..] = &mut flags;
+                    unsafe { f(c, a, b, cc, d, e, &mut next) }
+                } else {
+                    let mut info = [0 as c_int; 8];
+                    type N2 = unsafe extern "C" fn(*mut c_void, *mut c_int) -> c_int;
+                    let f = unsafe { std::mem::transmute::<*const c_void, N2>(sym("fmi2NewDiscreteStates")) };
+                    let s = unsafe { f(c, info.as_mut_ptr()) };
+                    flags[1] = info[1] as u8;
+                    s
+                };
+                what = "NewDiscreteStates";
+                (allowed, must_error) = (phase == Me::Event && !wild, phase != Me::Event);
+                if status == OK && flags[1] == 1 {
+                    terminated = true;
+                }
+            }
+            4 => {
+                status = unsafe { f0("EnterContinuousTimeMode")(c) };
+                what = "EnterContinuousTimeMode";
+                (allowed, must_error) = (phase == Me::Event && !terminated, phase != Me::Event || terminated);
+                if status == OK {
+                    phase = Me::Continuous;
+                }
+            }
+            5 => {
+                let bad = r.chance(0.3);
+                let v = if bad {
+                    r.pick(&[f64::NAN, -1.0, f64::INFINITY, -1e-9])
+                } else {
+                    time + r.below(100) as f64 * 1e-5
+                };
+                let f = unsafe { std::mem::transmute::<*const c_void, SetTime>(sym(&format!("{p}SetTime"))) };
+                status = unsafe { f(c, v) };
+                what = "SetTime";
+                let ok_phase = running(phase) || (phase == Me::Initialization && v == 0.0);
+                (allowed, must_error) = (ok_phase && !bad, !ok_phase || bad);
+                if status == OK {
+                    time = v;
+                }
+            }
+            6 => {
+                // The current states, moved a little (careful) or wildly, or bad.
+                let mut x = vec![0.0; n];
+                let got = unsafe { fv("GetContinuousStates")(c, x.as_mut_ptr(), n) };
+                let kind = r.below(5);
+                let mut count = n;
+                match kind {
+                    0 => {
+                        for v in x.iter_mut().skip(1).take(4) {
+                            *v *= 1.0 + 1e-3 * (r.below(21) as f64 - 10.0) / 10.0;
+                        }
+                    }
+                    1 => {
+                        let i = r.below(n);
+                        x[i] = r.pick(&[1e300, -1e300, 1e-3, -1e-3, 0.0]);
+                    }
+                    2 => {
+                        let i = r.below(n);
+                        x[i] = r.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
+                    }
+                    3 => count = r.pick(&[0, 1, 14, 16]),
+                    _ => {}
+                }
+                x.resize(count.max(1), 0.0);
+                let f =
+                    unsafe { std::mem::transmute::<*const c_void, SetVec>(sym(&format!("{p}SetContinuousStates"))) };
+                status = unsafe { f(c, x.as_ptr(), count) };
+                what = "SetContinuousStates";
+                let bad = kind == 2 || kind == 3;
+                let ok_phase = running(phase) && !terminated && got == OK;
+                (allowed, must_error) = (ok_phase && !bad, !running(phase) || bad || terminated);
+                if status == OK && kind == 1 {
+                    wild = true;
+                }
+            }
+            7 => {
+                let (func, quantity_n) = r.pick(&[
+                    ("GetContinuousStates", n),
+                    (if fmi3 { "GetContinuousStateDerivatives" } else { "GetDerivatives" }, n),
+                    ("GetNominalsOfContinuousStates", n),
+                    ("GetEventIndicators", 1),
+                ]);
+                let count = if r.chance(0.2) { r.pick(&[0, 2, 14, 16, 1000]) } else { quantity_n };
+                let mut out = vec![f64::NAN; count.max(1)];
+                status = unsafe { fv(func)(c, out.as_mut_ptr(), count) };
+                what = func;
+                let ok_phase = matches!(phase, Me::Initialization | Me::Event | Me::Continuous | Me::Terminated);
+                let evaluates = func.contains("Derivatives");
+                (allowed, must_error) = (
+                    ok_phase && count == quantity_n && !(wild && evaluates),
+                    count != quantity_n || phase == Me::Instantiated,
+                );
+                if status == OK {
+                    if let Some(v) = out[..count].iter().find(|v| !v.is_finite()) {
+                        t.fail(&format!("{func} returned Ok with {v}"));
+                    }
+                    if evaluates {
+                        evaluations += 1;
+                    }
+                }
+            }
+            8 => {
+                let (mut enter, mut term) = (7u8, 7u8);
+                status = if fmi3 {
+                    type C3 = unsafe extern "C" fn(*mut c_void, u8, *mut u8, *mut u8) -> c_int;
+                    let f = unsafe { std::mem::transmute::<*const c_void, C3>(sym("fmi3CompletedIntegratorStep")) };
+                    unsafe { f(c, 1, &mut enter, &mut term) }
+                } else {
+                    type C2 = unsafe extern "C" fn(*mut c_void, c_int, *mut c_int, *mut c_int) -> c_int;
+                    let f = unsafe { std::mem::transmute::<*const c_void, C2>(sym("fmi2CompletedIntegratorStep")) };
+                    let (mut e, mut tt) = (7, 7);
+                    let s = unsafe { f(c, 1, &mut e, &mut tt) };
+                    (enter, term) = (e as u8, tt as u8);
+                    s
+                };
+                what = "CompletedIntegratorStep";
+                (allowed, must_error) = (phase == Me::Continuous && !wild, phase != Me::Continuous);
+                if status == OK && term == 1 {
+                    terminated = true;
+                }
+                if status == OK && enter != 0 {
+                    t.fail("CompletedIntegratorStep asked for an event (the FMU has none but the film limit)");
+                }
+            }
+            9 => {
+                status = if fmi3 {
+                    type S3 = unsafe extern "C" fn(
+                        *mut c_void,
+                        f64,
+                        f64,
+                        bool,
+                        *mut bool,
+                        *mut bool,
+                        *mut bool,
+                        *mut f64,
+                    ) -> c_int;
+                    let f = unsafe { std::mem::transmute::<*const c_void, S3>(sym("fmi3DoStep")) };
+                    let (mut a, mut b, mut d, mut e) = (false, false, false, 0.0);
+                    unsafe { f(c, time, 1e-4, false, &mut a, &mut b, &mut d, &mut e) }
+                } else {
+                    type S2 = unsafe extern "C" fn(*mut c_void, f64, f64, c_int) -> c_int;
+                    let f = unsafe { std::mem::transmute::<*const c_void, S2>(sym("fmi2DoStep")) };
+                    unsafe { f(c, time, 1e-4, 0) }
+                };
+                what = "DoStep on a Model Exchange instance";
+                (allowed, must_error) = (false, true);
+            }
+            10 => {
+                status = unsafe { f0("Terminate")(c) };
+                what = "Terminate";
+                (allowed, must_error) = (running(phase), !running(phase));
+                if status == OK {
+                    phase = Me::Terminated;
+                }
+            }
+            11 => {
+                status = unsafe { f0("Reset")(c) };
+                what = "Reset";
+                (allowed, must_error) = (true, false);
+                if status == OK {
+                    (phase, time, terminated, wild) = (Me::Instantiated, 0.0, false, false);
+                }
+            }
+            12 => {
+                // Derivatives with respect to a few journal states, seeds of any size.
+                let k = 1 + r.below(state_vrs.len());
+                let knowns = &state_vrs[..k];
+                let seed_values: Vec<f64> = (0..k).map(|_| r.pick(&[1.0, -2.0, 0.0, 1e300, f64::NAN])).collect();
+                let mut out = vec![f64::NAN; derivative_values];
+                status = if fmi3 {
+                    let f = unsafe { std::mem::transmute::<*const c_void, Dd3>(sym("fmi3GetDirectionalDerivative")) };
+                    unsafe {
+                        f(
+                            c,
+                            derivative_vrs.as_ptr(),
+                            derivative_vrs.len(),
+                            knowns.as_ptr(),
+                            k,
+                            seed_values.as_ptr(),
+                            k,
+                            out.as_mut_ptr(),
+                            out.len(),
+                        )
+                    }
+                } else {
+                    let f = unsafe { std::mem::transmute::<*const c_void, Dd>(sym("fmi2GetDirectionalDerivative")) };
+                    unsafe {
+                        f(
+                            c,
+                            derivative_vrs.as_ptr(),
+                            derivative_vrs.len(),
+                            knowns.as_ptr(),
+                            k,
+                            seed_values.as_ptr(),
+                            out.as_mut_ptr(),
+                        )
+                    }
+                };
+                what = "GetDirectionalDerivative of the derivatives";
+                let finite = seed_values.iter().all(|v| v.is_finite() && v.abs() < 1e10);
+                let ok_phase = matches!(phase, Me::Initialization | Me::Event | Me::Continuous | Me::Terminated);
+                (allowed, must_error) = (ok_phase && finite && !wild, phase == Me::Instantiated);
+                if status == OK && out.iter().any(|v| !v.is_finite()) {
+                    t.fail("GetDirectionalDerivative returned Ok with a value that is not finite");
+                }
+            }
+            _ => {
+                // An FMU state saved and restored at once: allowed wherever the instance runs.
+                type G = unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> c_int;
+                type S = unsafe extern "C" fn(*mut c_void, *mut c_void) -> c_int;
+                type Fr = unsafe extern "C" fn(*mut c_void, *mut *mut c_void) -> c_int;
+                let (g, sfn, fr) = if fmi3 {
+                    ("fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState")
+                } else {
+                    ("fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate")
+                };
+                let (g, sfn, fr) = unsafe {
+                    (
+                        std::mem::transmute::<*const c_void, G>(sym(g)),
+                        std::mem::transmute::<*const c_void, S>(sym(sfn)),
+                        std::mem::transmute::<*const c_void, Fr>(sym(fr)),
+                    )
+                };
+                let mut state = std::ptr::null_mut();
+                let got = unsafe { g(c, &mut state) };
+                status = if got == OK { unsafe { sfn(c, state) } } else { got };
+                if !state.is_null() {
+                    unsafe { fr(c, &mut state) };
+                }
+                what = "GetFMUstate + SetFMUstate";
+                (allowed, must_error) = (running(phase) && !wild, false);
+            }
+        }
+        t.calls.push(format!("{what} in {phase:?} -> {status}"));
+        if phase == Me::Error {
+            // After an error only getters (for diagnosis), Reset and FreeInstance: the rest fail.
+            check(&t, status, !matches!(action, 7 | 11 | 12 | 13), what);
+        } else {
+            check(&t, status, must_error, what);
+            check_allowed(&t, status, allowed, what);
+        }
+        // A state restored in the error state puts back the phase it was saved in (the one
+        // before the error), which this host does not track: it resets.
+        if phase == Me::Error && action == 13 && status == OK {
+            let reset = unsafe { f0("Reset")(c) };
+            t.calls.push(format!("Reset after a restore in the error state -> {reset}"));
+            check(&t, reset, false, "Reset");
+            (phase, time, terminated, wild) = (Me::Instantiated, 0.0, false, false);
+            continue;
+        }
+        if status == ERROR && action != 11 {
+            phase = Me::Error;
+        }
+    }
+    let free = unsafe {
+        std::mem::transmute::<*const c_void, unsafe extern "C" fn(*mut c_void)>(sym(&format!("{p}FreeInstance")))
+    };
+    unsafe { free(c) };
+    (calls, evaluations, t.calls)
 }

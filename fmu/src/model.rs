@@ -656,6 +656,12 @@ impl Model {
         if !self.exchange {
             return Err("this instance was instantiated for co-simulation (Model Exchange functions need fmi2ModelExchange / fmi3InstantiateModelExchange)".into());
         }
+        self.evaluable()
+    }
+
+    /// The simulation, checked to have the state vector of Model Exchange (a co-simulation
+    /// instance of the same FMU reads the derivative variables and the event indicator too).
+    fn evaluable(&mut self) -> Result<&mut Simulation, String> {
         let sim = self.simulation()?;
         sim.check_model_exchange().map_err(|e| format!("Model Exchange: {e}"))?;
         Ok(sim)
@@ -672,15 +678,16 @@ impl Model {
 
     /// `dx/dt` at the current time, state and inputs.
     pub fn continuous_derivatives(&mut self) -> Result<Vec<f64>, String> {
-        self.exchanging()?;
+        let exchange = self.exchange;
+        self.evaluable()?;
         if let Some(d) = &self.derivatives {
             return Ok(d.clone());
         }
-        let sim = self.sim.as_mut().expect("built by exchanging");
+        let sim = self.sim.as_mut().expect("built by evaluable");
         let time = sim.state().time;
-        let d = sim
-            .continuous_derivatives()
-            .map_err(|e| format!("the film cannot carry the state at t = {time} s ({e})"))?;
+        // A co-simulation instance's getter leaves the simulation exactly as it was.
+        let d = if exchange { sim.continuous_derivatives() } else { sim.peek_continuous_derivatives() };
+        let d = d.map_err(|e| format!("the film cannot carry the state at t = {time} s ({e})"))?;
         self.derivatives = Some(d.clone());
         Ok(d)
     }
@@ -743,7 +750,7 @@ impl Model {
 
     /// The event indicator: the film-limit margin [m] at the current state.
     pub fn film_limit_margin(&mut self) -> Result<f64, String> {
-        Ok(self.exchanging()?.film_limit_margin())
+        Ok(self.evaluable()?.film_limit_margin())
     }
 
     /// `∂(dx/dt)/∂x` at the current state, row-major.

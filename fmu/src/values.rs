@@ -266,6 +266,7 @@ mod tests {
             rerun: false,
             thermal: false,
             pivot_parameter: true,
+            model_exchange: true,
             max_speed: 3937.0,
             max_force: 3.1e5,
             radius: 0.0508,
@@ -299,7 +300,7 @@ mod tests {
         let cases: [(&str, fn(&mut Params)); 11] = [
             ("viscosity", |p| p.viscosity = -1e308),
             ("relative_tolerance", |p| p.relative_tolerance = -9.2e18),
-            ("model", |p| p.model = 4),
+            ("model", |p| p.model = 5),
             ("integrator", |p| p.integrator = 0),
             ("journal_mass", |p| p.journal_mass = 0.0),
             ("unbalance", |p| p.unbalance = -1.0),

@@ -182,6 +182,16 @@ impl Simulation {
         Ok(self.entries().iter().map(|e| if let Entry::Layout(i) = *e { dy[i] } else { 0.0 }).collect())
     }
 
+    /// [`continuous_derivatives`](Self::continuous_derivatives) without changing anything: the
+    /// massless rates, outputs and state stay as they were (a co-simulation instance's getter
+    /// must not change the steps that follow).
+    pub fn peek_continuous_derivatives(&mut self) -> Result<Vec<f64>, SolveError> {
+        let kept = (self.rates.clone(), self.last.clone(), self.state.clone(), self.evaluations);
+        let d = self.continuous_derivatives();
+        (self.rates, self.last, self.state, self.evaluations) = kept;
+        d
+    }
+
     /// `∂(dx/dt)/∂x` at the current state, in the order of the host's vector (held entries:
     /// zero rows and columns), from the pad film matrices with the massless rates condensed.
     pub fn continuous_jacobian(&mut self) -> Result<DMatrix<f64>, SolveError> {
