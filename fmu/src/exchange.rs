@@ -23,7 +23,9 @@ impl Instance {
     /// Refuse Model Exchange calls on a co-simulation instance.
     fn exchange_allowed(&mut self, func: &str, phases: &[Phase]) -> bool {
         if !self.model.exchange {
-            self.error(&format!("{func}: this instance was instantiated for co-simulation, not Model Exchange"));
+            self.error(&format!(
+                "{func}: this instance was instantiated for co-simulation, which has no event mode or continuous-time mode (hasEventMode = false); Model Exchange needs fmi2ModelExchange / fmi3InstantiateModelExchange"
+            ));
             return false;
         }
         self.allowed(func, phases)
