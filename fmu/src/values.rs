@@ -266,6 +266,7 @@ mod tests {
             rerun: false,
             thermal: false,
             pivot_parameter: true,
+            model_exchange: true,
             max_speed: 3937.0,
             max_force: 3.1e5,
             radius: 0.0508,
