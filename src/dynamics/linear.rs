@@ -11,7 +11,7 @@
 use nalgebra::{Complex, DMatrix, DVector};
 
 use super::bearing::speed_table::SpeedTable;
-use super::bearing::{BearingDynamics, ModelKind, linearised::LinearBearing};
+use super::bearing::{ModelKind, linearised::LinearBearing};
 use super::layout::{ANGLE, Massless, StateLayout};
 use super::rotor::Rotor;
 use super::system::System;
@@ -128,7 +128,7 @@ fn linear_system(model: &BearingModel, eq: &Equilibrium, rotor: &Rotor, kind: Mo
     let kind = if kind == ModelKind::Kc { ModelKind::Kc } else { ModelKind::Synchronous };
     let table = SpeedTable::new(BearingModel::new(model.bearing.clone()), eq);
     let layout = StateLayout::new(&model.bearing, rotor.state_len(), kind == ModelKind::Kc, Massless::Condensed);
-    System::new(layout, *rotor, BearingDynamics::Linear(LinearBearing::new(kind, table)), false, 0.0)
+    System::new(layout, *rotor, Box::new(LinearBearing::new(kind, table)), false, 0.0)
 }
 
 /// The state matrix at the equilibrium without the rotor angle, and the layout it follows.

@@ -602,7 +602,7 @@ impl Simulation {
                         film.set_flooded_margin(FLOODED_MARGIN);
                     }
                 }
-                BearingDynamics::Nonlinear(bearing::nonlinear::NonlinearBearing::new(model))
+                Box::new(bearing::nonlinear::NonlinearBearing::new(model)) as Box<dyn BearingDynamics>
             }
             ModelKind::Tabulated => {
                 // The films as the equilibrium left them (a thermal bearing's frozen viscosity).
@@ -613,9 +613,9 @@ impl Simulation {
                 let b =
                     bearing::tabulated::TabulatedBearing::new(model, speeds, omega0, limit, Default::default(), store)
                         .map_err(|e| SimError::Stopped { time: 0.0, reason: format!("the film tables: {e}") })?;
-                BearingDynamics::Tabulated(Box::new(b))
+                Box::new(b)
             }
-            _ => BearingDynamics::Linear(bearing::linearised::LinearBearing::new(
+            _ => Box::new(bearing::linearised::LinearBearing::new(
                 kind,
                 bearing::speed_table::SpeedTable::new(model, &eq),
             )),

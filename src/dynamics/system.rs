@@ -20,7 +20,7 @@ use crate::model::Journal;
 pub(crate) struct System {
     pub layout: StateLayout,
     pub rotor: Rotor,
-    pub bearing: BearingDynamics,
+    pub bearing: Box<dyn BearingDynamics>,
     /// A bearing element: the journal is the caller's and moves at constant velocity in a step.
     pub prescribed: bool,
     /// The film thickness below which the solution has left the model's valid range [m].
@@ -41,7 +41,13 @@ pub struct Evaluation {
 }
 
 impl System {
-    pub fn new(layout: StateLayout, rotor: Rotor, bearing: BearingDynamics, prescribed: bool, min_film: f64) -> Self {
+    pub fn new(
+        layout: StateLayout,
+        rotor: Rotor,
+        bearing: Box<dyn BearingDynamics>,
+        prescribed: bool,
+        min_film: f64,
+    ) -> Self {
         let algebraic = layout.algebraic();
         System { layout, rotor, bearing, prescribed, min_film, algebraic }
     }
@@ -137,7 +143,7 @@ impl System {
         let j = self.layout.journal;
         let gain = if self.prescribed { 0.0 } else { 1.0 / self.rotor.journal_mass() };
         let pads = self.layout.pads.len();
-        self.bearing.jacobian(&self.layout, omega, &journal, y, rates, |row, col, v| match row {
+        self.bearing.jacobian(&self.layout, omega, &journal, y, rates, &mut |row, col, v| match row {
             Row::Force(a) => {
                 out[(a, col)] += v;
                 jac[(j + 2 + a, col)] += gain * v;

@@ -12,7 +12,8 @@ use nalgebra::{Matrix4, Vector2, Vector4};
 
 use super::speed_table::SpeedTable;
 use super::{
-    BearingOutput, ModelKind, PadParams, PadRates, Row, add_pad_jacobian, film_state, pad_values, write_pad_rows,
+    BearingDynamics, BearingOutput, ModelKind, PadParams, PadRates, Row, add_pad_jacobian, film_state, pad_values,
+    write_pad_rows,
 };
 use crate::dynamics::layout::StateLayout;
 use crate::error::SolveError;
@@ -32,7 +33,7 @@ impl LinearBearing {
         LinearBearing { kind, table, params, radial }
     }
 
-    pub fn evaluate(
+    fn evaluate_linear(
         &mut self,
         layout: &StateLayout,
         omega: f64,
@@ -113,11 +114,11 @@ impl LinearBearing {
     }
 
     /// The model's Jacobian rows (constant at a given speed).
-    pub fn jacobian(
+    fn jacobian_linear(
         &mut self,
         layout: &StateLayout,
         omega: f64,
-        mut add: impl FnMut(Row, usize, f64),
+        add: &mut dyn FnMut(Row, usize, f64),
     ) -> Result<(), SolveError> {
         let params = &self.params;
         let kind = self.kind;
@@ -136,8 +137,74 @@ impl LinearBearing {
         for (k, pad) in point.pads.iter().enumerate() {
             let (kk, bb) = if pad.loaded { (&pad.stiffness, &pad.damping) } else { (&zero, &zero) };
             let k0 = params.pivot_force(k, pad.pivot).1;
-            add_pad_jacobian(layout, k, &layout.pads[k], params, kk, bb, k0, pad.loaded, &mut add);
+            add_pad_jacobian(layout, k, &layout.pads[k], params, kk, bb, k0, pad.loaded, &mut *add);
         }
         Ok(())
+    }
+}
+
+impl BearingDynamics for LinearBearing {
+    fn evaluate(
+        &mut self,
+        layout: &StateLayout,
+        omega: f64,
+        j: &Journal,
+        y: &[f64],
+        dy: &mut [f64],
+        _warm: &[PadRates],
+        rates: &mut [PadRates],
+    ) -> Result<BearingOutput, SolveError> {
+        self.evaluate_linear(layout, omega, j, y, dy, rates)
+    }
+
+    fn jacobian(
+        &mut self,
+        layout: &StateLayout,
+        omega: f64,
+        _j: &Journal,
+        _y: &[f64],
+        _rates: &[PadRates],
+        add: &mut dyn FnMut(Row, usize, f64),
+    ) -> Result<(), SolveError> {
+        self.jacobian_linear(layout, omega, add)
+    }
+
+    /// The KC model's from its own displacements; the synchronous model's pads at the
+    /// equilibrium tilts of the speed.
+    fn min_film(&mut self, layout: &StateLayout, omega: f64, j: &Journal, y: &[f64]) -> f64 {
+        let none = PadRates::default();
+        let kind = self.kind;
+        match self.table.at(omega) {
+            Ok((point, model)) if kind == ModelKind::Synchronous => {
+                super::min_film_of(&model.films, j, &mut |k| [point.pads[k].tilt, 0.0, point.pads[k].pivot, 0.0])
+            }
+            Ok((_, model)) => super::min_film_of(&model.films, j, &mut |k| pad_values(&layout.pads[k], y, &none)),
+            Err(_) => f64::NAN,
+        }
+    }
+
+    /// A linear model has no film of its own: the flows of the equilibrium at `omega`.
+    fn pad_flows(
+        &mut self,
+        _layout: &StateLayout,
+        omega: f64,
+        _j: &Journal,
+        _y: &[f64],
+        _rates: &[PadRates],
+    ) -> Result<Vec<crate::film::PadFlow>, SolveError> {
+        Ok(self.table.at(omega)?.0.pads.iter().map(|p| p.flow).collect())
+    }
+
+    fn last_flows(&mut self, omega: f64) -> Result<crate::equilibrium::BearingFlow, SolveError> {
+        use crate::equilibrium::BearingFlow;
+        Ok(self.table.at(omega)?.0.pads.iter().fold(BearingFlow::default(), |a, p| a.plus(&p.flow)))
+    }
+
+    fn geometry(&self) -> &crate::geometry::Bearing {
+        &self.table.model().bearing
+    }
+
+    fn radial_loads(&self) -> &[f64] {
+        &self.radial
     }
 }

@@ -1,4 +1,5 @@
-//! The bearing as seen by the time integrator, in three models driven by the same states:
+//! The bearing as seen by the time integrator ([`BearingDynamics`], one file per model), in four
+//! models driven by the same states:
 //!
 //! - [`ModelKind::Nonlinear`] ([`nonlinear`]): every evaluation solves the Reynolds equation of
 //!   every pad with the current geometry, speed and squeeze velocities;
@@ -333,18 +334,20 @@ pub(crate) fn add_pad_jacobian(
     }
 }
 
-/// The bearing in one of its three models.
-pub(crate) enum BearingDynamics {
-    Nonlinear(nonlinear::NonlinearBearing),
-    Linear(linearised::LinearBearing),
-    Tabulated(Box<tabulated::TabulatedBearing>),
+/// The minimum film thickness over `films` [m] with pad `k`'s DOF values `dofs(k)`, from the
+/// geometry alone.
+pub(crate) fn min_film_of(films: &[crate::film::PadFilm], j: &Journal, dofs: &mut dyn FnMut(usize) -> [f64; 4]) -> f64 {
+    films.iter().enumerate().map(|(k, f)| f.min_film(&film_state(j, &dofs(k)))).fold(f64::INFINITY, f64::min)
 }
 
-impl BearingDynamics {
+/// A bearing model as the time integrator sees it. Each model is one file implementing it
+/// ([`nonlinear`], [`linearised`] for the KC and synchronous models, [`tabulated`]); a new model
+/// is another such file and a [`ModelKind`].
+pub(crate) trait BearingDynamics: Send {
     /// Film force on the journal, and the pad rows of `dy` for the state `y` (full state vector)
     /// at spin speed `omega`. Condensed massless rates are solved from the warm start `warm`
     /// into `rates`.
-    pub fn evaluate(
+    fn evaluate(
         &mut self,
         layout: &StateLayout,
         omega: f64,
@@ -353,155 +356,63 @@ impl BearingDynamics {
         dy: &mut [f64],
         warm: &[PadRates],
         rates: &mut [PadRates],
-    ) -> Result<BearingOutput, SolveError> {
-        match self {
-            BearingDynamics::Nonlinear(b) => b.evaluate(layout, omega, j, y, dy, warm, rates),
-            BearingDynamics::Linear(b) => b.evaluate(layout, omega, j, y, dy, rates),
-            BearingDynamics::Tabulated(b) => b.evaluate(layout, omega, j, y, dy, warm, rates),
-        }
-    }
+    ) -> Result<BearingOutput, SolveError>;
 
     /// The bearing's rows of the system Jacobian at the state `y` (condensed rates `rates` as
     /// [`evaluate`](Self::evaluate) solved them there).
-    pub fn jacobian(
+    fn jacobian(
         &mut self,
         layout: &StateLayout,
         omega: f64,
         j: &Journal,
         y: &[f64],
         rates: &[PadRates],
-        add: impl FnMut(Row, usize, f64),
-    ) -> Result<(), SolveError> {
-        match self {
-            BearingDynamics::Nonlinear(b) => b.jacobian(layout, omega, j, y, rates, add),
-            BearingDynamics::Linear(b) => b.jacobian(layout, omega, add),
-            BearingDynamics::Tabulated(b) => b.jacobian(layout, omega, j, y, rates, add),
-        }
-    }
+        add: &mut dyn FnMut(Row, usize, f64),
+    ) -> Result<(), SolveError>;
 
-    /// The minimum film thickness over all pads at the state `y` [m], from the geometry alone
-    /// (the synchronous model's pads at the equilibrium tilts of the speed).
-    pub fn min_film(&mut self, layout: &StateLayout, omega: f64, j: &Journal, y: &[f64]) -> f64 {
-        let at = |films: &[crate::film::PadFilm], tilts: &mut dyn FnMut(usize) -> [f64; 4]| {
-            films.iter().enumerate().map(|(k, f)| f.min_film(&film_state(j, &tilts(k)))).fold(f64::INFINITY, f64::min)
-        };
-        let none = PadRates::default();
-        match self {
-            BearingDynamics::Nonlinear(b) => at(&b.model.films, &mut |k| pad_values(&layout.pads[k], y, &none)),
-            BearingDynamics::Tabulated(b) => at(&b.model.films, &mut |k| pad_values(&layout.pads[k], y, &none)),
-            BearingDynamics::Linear(b) => {
-                let kind = b.kind;
-                match b.table.at(omega) {
-                    Ok((point, model)) if kind == ModelKind::Synchronous => {
-                        at(&model.films, &mut |k| [point.pads[k].tilt, 0.0, point.pads[k].pivot, 0.0])
-                    }
-                    Ok((_, model)) => at(&model.films, &mut |k| pad_values(&layout.pads[k], y, &none)),
-                    Err(_) => f64::NAN,
-                }
-            }
-        }
-    }
+    /// The minimum film thickness over all pads at the state `y` [m], from the geometry alone.
+    fn min_film(&mut self, layout: &StateLayout, omega: f64, j: &Journal, y: &[f64]) -> f64;
 
-    /// Each pad's flows and power at the state `y` with the condensed rates `rates`: the
-    /// nonlinear model solves every film there (one solve per pad); the linear models have no
-    /// film of their own and report those of the equilibrium at the speed `omega`.
-    pub fn pad_flows(
+    /// Each pad's flows and power at the state `y` with the condensed rates `rates`.
+    fn pad_flows(
         &mut self,
         layout: &StateLayout,
         omega: f64,
         j: &Journal,
         y: &[f64],
         rates: &[PadRates],
-    ) -> Result<Vec<crate::film::PadFlow>, SolveError> {
-        match self {
-            BearingDynamics::Nonlinear(b) => b
-                .model
-                .films
-                .iter_mut()
-                .zip(&layout.pads)
-                .zip(rates)
-                .map(|((film, s), r)| {
-                    // On the film itself: what it keeps (the cavitated set as a warm start) is
-                    // forgotten at the start of every step (`Simulation::step`), so reading
-                    // flows never changes the run that follows (the FMU = simulate tests).
-                    film.solve(&film_state(j, &pad_values(s, y, r)), omega)?;
-                    Ok(film.flow())
-                })
-                .collect(),
-            BearingDynamics::Linear(b) => Ok(b.table.at(omega)?.0.pads.iter().map(|p| p.flow).collect()),
-            BearingDynamics::Tabulated(b) => b.flows(omega),
-        }
-    }
+    ) -> Result<Vec<crate::film::PadFlow>, SolveError>;
 
-    /// The bearing's flows and power at the last evaluation, read from the films it solved (no
-    /// solve: the nonlinear model's films hold that evaluation's solution; the linear models
-    /// report those of the equilibrium at the speed `omega`).
-    pub fn last_flows(&mut self, omega: f64) -> Result<crate::equilibrium::BearingFlow, SolveError> {
-        use crate::equilibrium::BearingFlow;
-        match self {
-            BearingDynamics::Nonlinear(b) => {
-                Ok(b.model.films.iter().map(|f| f.flow()).fold(BearingFlow::default(), |a, p| a.plus(&p)))
-            }
-            BearingDynamics::Linear(b) => {
-                Ok(b.table.at(omega)?.0.pads.iter().fold(BearingFlow::default(), |a, p| a.plus(&p.flow)))
-            }
-            BearingDynamics::Tabulated(b) => Ok(b.flows(omega)?.iter().fold(BearingFlow::default(), |a, p| a.plus(p))),
-        }
-    }
+    /// The bearing's flows and power at the last evaluation (no solve).
+    fn last_flows(&mut self, omega: f64) -> Result<crate::equilibrium::BearingFlow, SolveError>;
 
     /// Solve the algebraic rates in `y` from their constraints; returns the film solves spent.
-    pub fn make_consistent(
+    fn make_consistent(
         &mut self,
-        layout: &StateLayout,
-        omega: f64,
-        j: &Journal,
-        y: &mut [f64],
+        _layout: &StateLayout,
+        _omega: f64,
+        _j: &Journal,
+        _y: &mut [f64],
     ) -> Result<usize, SolveError> {
-        match self {
-            BearingDynamics::Nonlinear(b) => b.make_consistent(layout, omega, j, y),
-            BearingDynamics::Tabulated(b) => b.make_consistent(layout, omega, j, y),
-            BearingDynamics::Linear(_) => Ok(0),
-        }
+        Ok(0)
     }
 
     /// Make the next evaluation independent of earlier ones (film warm starts).
-    pub fn reset_warm_starts(&mut self) {
-        if let BearingDynamics::Nonlinear(b) = self {
-            b.reset_warm_starts();
-        }
-    }
+    fn reset_warm_starts(&mut self) {}
 
-    /// Each pad's pressure field at the last evaluation (nonlinear model only).
-    pub fn pressure_fields(&self) -> Vec<(usize, usize, Vec<f64>)> {
-        match self {
-            BearingDynamics::Nonlinear(b) => b.pressure_fields(),
-            BearingDynamics::Linear(_) | BearingDynamics::Tabulated(_) => Vec::new(),
-        }
+    /// Each pad's pressure field at the last evaluation (a model with films of its own).
+    fn pressure_fields(&self) -> Vec<(usize, usize, Vec<f64>)> {
+        Vec::new()
     }
 
     /// The bearing's geometry and lubricant.
-    pub fn geometry(&self) -> &crate::geometry::Bearing {
-        match self {
-            BearingDynamics::Nonlinear(b) => &b.model.bearing,
-            BearingDynamics::Tabulated(b) => &b.model.bearing,
-            BearingDynamics::Linear(b) => &b.table.model().bearing,
-        }
-    }
-
-    /// The tabulated model's report (None for the other models).
-    pub fn tabulation_report(&self) -> Option<tabulated::TabulationReport> {
-        match self {
-            BearingDynamics::Tabulated(b) => Some(b.report()),
-            _ => None,
-        }
-    }
+    fn geometry(&self) -> &crate::geometry::Bearing;
 
     /// Each pad's radial film load at the last evaluation [N].
-    pub fn radial_loads(&self) -> &[f64] {
-        match self {
-            BearingDynamics::Nonlinear(b) => &b.radial,
-            BearingDynamics::Tabulated(b) => &b.radial,
-            BearingDynamics::Linear(b) => &b.radial,
-        }
+    fn radial_loads(&self) -> &[f64];
+
+    /// The tabulated model's report (None for the other models).
+    fn tabulation_report(&self) -> Option<tabulated::TabulationReport> {
+        None
     }
 }

@@ -11,7 +11,9 @@
 
 use nalgebra::Vector4;
 
-use super::{BearingOutput, PadParams, PadRates, Row, add_pad_jacobian, film_state, pad_values, write_pad_rows};
+use super::{
+    BearingDynamics, BearingOutput, PadParams, PadRates, Row, add_pad_jacobian, film_state, pad_values, write_pad_rows,
+};
 use crate::dynamics::layout::StateLayout;
 use crate::error::SolveError;
 use crate::film::{PadFilm, PadLoads};
@@ -37,14 +39,16 @@ impl NonlinearBearing {
         let radial = vec![0.0; model.films.len()];
         NonlinearBearing { model, params, radial }
     }
+}
 
-    pub fn reset_warm_starts(&mut self) {
+impl BearingDynamics for NonlinearBearing {
+    fn reset_warm_starts(&mut self) {
         for f in &mut self.model.films {
             f.reset_warm_start();
         }
     }
 
-    pub fn evaluate(
+    fn evaluate(
         &mut self,
         layout: &StateLayout,
         omega: f64,
@@ -74,7 +78,7 @@ impl NonlinearBearing {
 
     /// Solve the algebraic rates of `y` from their constraints (as the condensed layout does at
     /// every evaluation), warm started from their values.
-    pub fn make_consistent(
+    fn make_consistent(
         &mut self,
         layout: &StateLayout,
         omega: f64,
@@ -93,14 +97,14 @@ impl NonlinearBearing {
     }
 
     /// The bearing's Jacobian rows at `y`, from every pad's film matrices at its state.
-    pub fn jacobian(
+    fn jacobian(
         &mut self,
         layout: &StateLayout,
         omega: f64,
         j: &Journal,
         y: &[f64],
         rates: &[PadRates],
-        mut add: impl FnMut(Row, usize, f64),
+        add: &mut dyn FnMut(Row, usize, f64),
     ) -> Result<(), SolveError> {
         for (k, film) in self.model.films.iter_mut().enumerate() {
             let s = &layout.pads[k];
@@ -110,12 +114,12 @@ impl NonlinearBearing {
             let zero = nalgebra::Matrix4::zeros();
             let (kk, bb) = c.as_ref().map_or((&zero, &zero), |c| (&c.stiffness, &c.damping));
             let kp = self.params.pivot_force(k, v[2]).1;
-            add_pad_jacobian(layout, k, s, &self.params, kk, bb, kp, loads.loaded, &mut add);
+            add_pad_jacobian(layout, k, s, &self.params, kk, bb, kp, loads.loaded, &mut *add);
         }
         Ok(())
     }
 
-    pub fn pressure_fields(&self) -> Vec<(usize, usize, Vec<f64>)> {
+    fn pressure_fields(&self) -> Vec<(usize, usize, Vec<f64>)> {
         self.model
             .films
             .iter()
@@ -126,6 +130,48 @@ impl NonlinearBearing {
                 (rows, cols, v)
             })
             .collect()
+    }
+
+    fn min_film(&mut self, layout: &StateLayout, _omega: f64, j: &Journal, y: &[f64]) -> f64 {
+        let none = PadRates::default();
+        super::min_film_of(&self.model.films, j, &mut |k| pad_values(&layout.pads[k], y, &none))
+    }
+
+    fn pad_flows(
+        &mut self,
+        layout: &StateLayout,
+        omega: f64,
+        j: &Journal,
+        y: &[f64],
+        rates: &[PadRates],
+    ) -> Result<Vec<crate::film::PadFlow>, SolveError> {
+        self.model
+            .films
+            .iter_mut()
+            .zip(&layout.pads)
+            .zip(rates)
+            .map(|((film, s), r)| {
+                // On the film itself: what it keeps (the cavitated set as a warm start) is
+                // forgotten at the start of every step (`Simulation::step`), so reading
+                // flows never changes the run that follows (the FMU = simulate tests).
+                film.solve(&film_state(j, &pad_values(s, y, r)), omega)?;
+                Ok(film.flow())
+            })
+            .collect()
+    }
+
+    /// The films hold the last evaluation's solution: no solve.
+    fn last_flows(&mut self, _omega: f64) -> Result<crate::equilibrium::BearingFlow, SolveError> {
+        use crate::equilibrium::BearingFlow;
+        Ok(self.model.films.iter().map(|f| f.flow()).fold(BearingFlow::default(), |a, p| a.plus(&p)))
+    }
+
+    fn geometry(&self) -> &crate::geometry::Bearing {
+        &self.model.bearing
+    }
+
+    fn radial_loads(&self) -> &[f64] {
+        &self.radial
     }
 }
 

@@ -29,7 +29,9 @@ use std::sync::Arc;
 use nalgebra::Matrix4;
 
 use super::speed_table::SpeedTable;
-use super::{BearingOutput, PadParams, PadRates, Row, add_pad_jacobian, film_state, pad_values, write_pad_rows};
+use super::{
+    BearingDynamics, BearingOutput, PadParams, PadRates, Row, add_pad_jacobian, film_state, pad_values, write_pad_rows,
+};
 use crate::dynamics::layout::{PadSlots, StateLayout};
 use crate::error::SolveError;
 use crate::film::{PadKinematics, PadLoads};
@@ -224,11 +226,6 @@ impl TabulatedBearing {
         };
         b.tables_for(omega0)?;
         Ok(b)
-    }
-
-    /// What the tables cost and how well they held so far.
-    pub fn report(&self) -> TabulationReport {
-        self.report
     }
 
     /// The key of the tables at speed `omega`.
@@ -592,8 +589,14 @@ impl TabulatedBearing {
         Ok((rate, PadEval { loads, stiffness, damping, tabulated: false }))
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub fn evaluate(
+    /// The flows and power of the equilibrium at `omega` (the table holds loads only).
+    pub fn flows(&mut self, omega: f64) -> Result<Vec<crate::film::PadFlow>, SolveError> {
+        Ok(self.speeds.at(omega)?.0.pads.iter().map(|p| p.flow).collect())
+    }
+}
+
+impl BearingDynamics for TabulatedBearing {
+    fn evaluate(
         &mut self,
         layout: &StateLayout,
         omega: f64,
@@ -637,7 +640,7 @@ impl TabulatedBearing {
 
     /// Solve the algebraic rates of `y` from their constraints (as the condensed layout does at
     /// every evaluation), warm started from their values.
-    pub fn make_consistent(
+    fn make_consistent(
         &mut self,
         layout: &StateLayout,
         omega: f64,
@@ -656,14 +659,14 @@ impl TabulatedBearing {
     }
 
     /// The bearing's Jacobian rows at `y`, from every pad's interpolated film matrices.
-    pub fn jacobian(
+    fn jacobian(
         &mut self,
         layout: &StateLayout,
         omega: f64,
         j: &Journal,
         y: &[f64],
         rates: &[PadRates],
-        mut add: impl FnMut(Row, usize, f64),
+        add: &mut dyn FnMut(Row, usize, f64),
     ) -> Result<(), SolveError> {
         let tables = self.tables_for(omega)?;
         self.anchors_at(omega)?;
@@ -672,13 +675,41 @@ impl TabulatedBearing {
             let v = pad_values(s, y, &rates[k]);
             let e = self.pad_eval(&tables, self.anchor(k), k, j, &v, omega, true)?;
             let kp = self.params.pivot_force(k, v[2]).1;
-            add_pad_jacobian(layout, k, s, &self.params, &e.stiffness, &e.damping, kp, e.loads.loaded, &mut add);
+            add_pad_jacobian(layout, k, s, &self.params, &e.stiffness, &e.damping, kp, e.loads.loaded, &mut *add);
         }
         Ok(())
     }
 
-    /// The flows and power of the equilibrium at `omega` (the table holds loads only).
-    pub fn flows(&mut self, omega: f64) -> Result<Vec<crate::film::PadFlow>, SolveError> {
-        Ok(self.speeds.at(omega)?.0.pads.iter().map(|p| p.flow).collect())
+    fn min_film(&mut self, layout: &StateLayout, _omega: f64, j: &Journal, y: &[f64]) -> f64 {
+        let none = PadRates::default();
+        super::min_film_of(&self.model.films, j, &mut |k| pad_values(&layout.pads[k], y, &none))
+    }
+
+    fn pad_flows(
+        &mut self,
+        _layout: &StateLayout,
+        omega: f64,
+        _j: &Journal,
+        _y: &[f64],
+        _rates: &[PadRates],
+    ) -> Result<Vec<crate::film::PadFlow>, SolveError> {
+        self.flows(omega)
+    }
+
+    fn last_flows(&mut self, omega: f64) -> Result<crate::equilibrium::BearingFlow, SolveError> {
+        use crate::equilibrium::BearingFlow;
+        Ok(self.flows(omega)?.iter().fold(BearingFlow::default(), |a, p| a.plus(p)))
+    }
+
+    fn geometry(&self) -> &crate::geometry::Bearing {
+        &self.model.bearing
+    }
+
+    fn radial_loads(&self) -> &[f64] {
+        &self.radial
+    }
+
+    fn tabulation_report(&self) -> Option<TabulationReport> {
+        Some(self.report)
     }
 }
