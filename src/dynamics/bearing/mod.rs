@@ -343,7 +343,7 @@ pub(crate) fn min_film_of(films: &[crate::film::PadFilm], j: &Journal, dofs: &mu
 /// A bearing model as the time integrator sees it. Each model is one file implementing it
 /// ([`nonlinear`], [`linearised`] for the KC and synchronous models, [`tabulated`]); a new model
 /// is another such file and a [`ModelKind`].
-pub(crate) trait BearingDynamics: Send {
+pub(crate) trait BearingDynamics: Send + Sync {
     /// Film force on the journal, and the pad rows of `dy` for the state `y` (full state vector)
     /// at spin speed `omega`. Condensed massless rates are solved from the warm start `warm`
     /// into `rates`.
