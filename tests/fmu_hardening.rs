@@ -284,10 +284,24 @@ fn the_tabulated_model_runs_in_the_fmu_and_follows_the_nonlinear_orbit() {
     let u = unpack("five-pad-lbp.json", "journal", 2);
     let orbit = |model: i32| {
         let f = Fmu2::new(&u);
+        // Events logged (fmi2SetDebugLogging on, all categories): the tables' report is one.
+        type Logging = unsafe extern "C" fn(
+            *mut std::ffi::c_void,
+            std::ffi::c_int,
+            usize,
+            *const *const std::ffi::c_char,
+        ) -> std::ffi::c_int;
+        let set_logging: libloading::Symbol<Logging> = f.sym("fmi2SetDebugLogging");
+        assert_eq!(unsafe { set_logging(f.c, 1, 0, std::ptr::null()) }, OK);
         assert_eq!(f.set_int("model", model), OK);
         assert_eq!(f.set("unbalance", 1e-4), OK);
         f.init();
-        run(&f, 0.0, 1e-4, 200, &["journal_x", "journal_y", "min_film_thickness"])
+        let rows = run(&f, 0.0, 1e-4, 200, &["journal_x", "journal_y", "min_film_thickness"]);
+        if model == 4 {
+            // The tables' report reaches the host's log at initialisation.
+            assert!(f.messages().contains("film tables:") && f.messages().contains("checks"), "{}", f.messages());
+        }
+        rows
     };
     let (exact, table) = (orbit(1), orbit(4));
     let span = |c: usize| {

@@ -313,11 +313,16 @@ impl Instance {
                 // The CLI's plausibility warnings, with the parameters the host set (viscosity,
                 // unbalance on the journal mass): values the model runs with but no bearing has.
                 let mut implausible = tiltpad::plausibility::check(sim.bearing(), Some(eq));
+                // The tabulated model's tables: their cost and the error bound they state.
+                let tables = sim.tabulation_report();
                 if journal_fmu {
                     implausible.extend(tiltpad::plausibility::unbalance("unbalance", unbalance, journal_mass, speed));
                 }
                 self.model.started = true;
                 self.event(&msg);
+                if let Some(r) = tables {
+                    self.event(&format!("{func}: {r}"));
+                }
                 for w in &implausible {
                     self.warning(&format!("{func}: implausible input: {w}"));
                 }
@@ -334,6 +339,10 @@ impl Instance {
             return Status::Error;
         }
         self.model.flush_stream();
+        // How the tabulated model's tables held in this run (its checks against exact solves).
+        if let Some(r) = self.model.tabulation_report() {
+            self.event(&format!("{func}: {r}"));
+        }
         self.phase = Phase::Terminated;
         Status::Ok
     }

@@ -326,6 +326,12 @@ impl Model {
         Ok(self.sim.as_mut().expect("built above"))
     }
 
+    /// The tabulated model's report of the simulation built so far (None: another model, or none
+    /// built).
+    pub fn tabulation_report(&self) -> Option<tiltpad::dynamics::TabulationReport> {
+        self.sim.as_ref().and_then(|s| s.tabulation_report())
+    }
+
     /// A simulation of these parameters starting from the static equilibrium at `start_speed`
     /// (the KC and synchronous models tabulate their equilibria from it, so a restored state is
     /// integrated by a simulation built at the same speed).
