@@ -171,6 +171,10 @@ fn exact_matrices(film: &mut crate::film::PadFilm, wanted: bool) -> (Matrix4<f64
     }
 }
 
+/// The tables at a speed, and the second ones with their blend weight (a turbulent film between
+/// two table speeds).
+type TablesAt = (Arc<Vec<PadTable>>, Option<(Arc<Vec<PadTable>>, f64)>);
+
 /// One pad evaluated: its loads and film matrices (zero when unloaded).
 struct PadEval {
     loads: PadLoads,
@@ -316,10 +320,7 @@ impl TabulatedBearing {
     /// The tables at `omega` and the blend weight of the second (turbulent films between two
     /// table speeds).
     #[allow(clippy::type_complexity)]
-    fn tables_for(
-        &mut self,
-        omega: f64,
-    ) -> Result<(Arc<Vec<PadTable>>, Option<(Arc<Vec<PadTable>>, f64)>), SolveError> {
+    fn tables_for(&mut self, omega: f64) -> Result<TablesAt, SolveError> {
         match self.key(omega) {
             TableKey::Laminar => Ok((self.build(TableKey::Laminar, omega)?, None)),
             TableKey::Speed(_) => {
@@ -344,12 +345,7 @@ impl TabulatedBearing {
     }
 
     /// Pad `k`'s tabulated loads at kinematics `kin` (None outside the table).
-    fn table_loads(
-        tables: &(Arc<Vec<PadTable>>, Option<(Arc<Vec<PadTable>>, f64)>),
-        shape: usize,
-        kin: &PadKinematics,
-        omega: f64,
-    ) -> Option<TableLoads> {
+    fn table_loads(tables: &TablesAt, shape: usize, kin: &PadKinematics, omega: f64) -> Option<TableLoads> {
         let a = tables.0[shape].loads(kin, omega)?;
         let Some((second, w)) = &tables.1 else { return Some(a) };
         let b = second[shape].loads(kin, omega)?;
@@ -399,21 +395,20 @@ impl TabulatedBearing {
     #[allow(clippy::too_many_arguments)]
     fn pad_eval(
         &mut self,
-        tables: &(Arc<Vec<PadTable>>, Option<(Arc<Vec<PadTable>>, f64)>),
-        anchor: [f64; 2],
+        tables: &TablesAt,
         k: usize,
         j: &Journal,
         v: &[f64; 4],
         omega: f64,
-        with_matrices: bool,
     ) -> Result<PadEval, SolveError> {
+        let anchor = self.anchor(k);
         let film = &mut self.model.films[k];
         let fs = film_state(j, v);
         let kin = film.pad_kinematics(&fs);
         let Some(t) = Self::table_loads(tables, self.shape_of[k], &kin, omega) else {
             self.report.exact_fallbacks += 1;
             let loads = film.solve(&fs, omega)?;
-            let (stiffness, damping) = exact_matrices(film, with_matrices && loads.loaded);
+            let (stiffness, damping) = exact_matrices(film, loads.loaded);
             return Ok(PadEval { loads, stiffness, damping, tabulated: false });
         };
         // The interpolant ripples about zero where the exact film is cavitated whole (up to about
@@ -465,8 +460,7 @@ impl TabulatedBearing {
     #[allow(clippy::too_many_arguments)]
     fn solve_pad(
         &mut self,
-        tables: &(Arc<Vec<PadTable>>, Option<(Arc<Vec<PadTable>>, f64)>),
-        anchor: [f64; 2],
+        tables: &TablesAt,
         k: usize,
         s: &PadSlots,
         j: &Journal,
@@ -478,16 +472,16 @@ impl TabulatedBearing {
         let massless_pivot = s.pivot.is_some() && s.pivot_rate.is_none();
         if !(massless_tilt || massless_pivot) {
             let v = pad_values(s, y, &PadRates::default());
-            return Ok((PadRates::default(), self.pad_eval(tables, anchor, k, j, &v, omega, true)?));
+            return Ok((PadRates::default(), self.pad_eval(tables, k, j, &v, omega)?));
         }
         let fp = self.params.pivot_force(k, pad_values(s, y, &PadRates::default())[2]).0;
         let natural = self.model.films[k].natural_force(omega);
         let rpiv = self.model.films[k].pivot_radius();
         let mut rate = warm;
-        let mut e = self.pad_eval(tables, anchor, k, j, &pad_values(s, y, &rate), omega, true)?;
+        let mut e = self.pad_eval(tables, k, j, &pad_values(s, y, &rate), omega)?;
         if !e.loads.loaded && rate != PadRates::default() {
             rate = PadRates::default();
-            e = self.pad_eval(tables, anchor, k, j, &pad_values(s, y, &rate), omega, true)?;
+            e = self.pad_eval(tables, k, j, &pad_values(s, y, &rate), omega)?;
         }
         if !e.tabulated {
             return self.solve_pad_exactly(k, s, j, y, warm, omega);
@@ -533,7 +527,7 @@ impl TabulatedBearing {
                 e.loads.radial += shift(3);
                 return Ok((next, e));
             }
-            let n = self.pad_eval(tables, anchor, k, j, &pad_values(s, y, &next), omega, true)?;
+            let n = self.pad_eval(tables, k, j, &pad_values(s, y, &next), omega)?;
             if !n.tabulated {
                 return self.solve_pad_exactly(k, s, j, y, warm, omega);
             }
@@ -552,7 +546,7 @@ impl TabulatedBearing {
                     tilt_rate: start.tilt_rate + mid * (end.tilt_rate - start.tilt_rate),
                     pivot_rate: start.pivot_rate + mid * (end.pivot_rate - start.pivot_rate),
                 };
-                let m = self.pad_eval(tables, anchor, k, j, &pad_values(s, y, &at), omega, true)?;
+                let m = self.pad_eval(tables, k, j, &pad_values(s, y, &at), omega)?;
                 if m.loads.loaded {
                     lo = mid;
                     rate = at;
@@ -613,7 +607,7 @@ impl BearingDynamics for TabulatedBearing {
         let check = self.evaluations % CHECK_INTERVAL == 1;
         for k in 0..layout.pads.len() {
             let s = layout.pads[k];
-            let (rate, e) = self.solve_pad(&tables, self.anchor(k), k, &s, j, y, warm[k], omega)?;
+            let (rate, e) = self.solve_pad(&tables, k, &s, j, y, warm[k], omega)?;
             rates[k] = rate;
             let mut l = e.loads;
             let v = pad_values(&s, y, &rate);
@@ -652,7 +646,7 @@ impl BearingDynamics for TabulatedBearing {
         for k in 0..layout.pads.len() {
             let s = layout.pads[k];
             let Some((condensed, warm)) = super::algebraic_as_condensed(&s, y) else { continue };
-            let (rate, _) = self.solve_pad(&tables, self.anchor(k), k, &condensed, j, y, warm, omega)?;
+            let (rate, _) = self.solve_pad(&tables, k, &condensed, j, y, warm, omega)?;
             super::write_algebraic_rates(&s, &rate, y);
         }
         Ok(0)
@@ -673,7 +667,7 @@ impl BearingDynamics for TabulatedBearing {
         for k in 0..layout.pads.len() {
             let s = &layout.pads[k];
             let v = pad_values(s, y, &rates[k]);
-            let e = self.pad_eval(&tables, self.anchor(k), k, j, &v, omega, true)?;
+            let e = self.pad_eval(&tables, k, j, &v, omega)?;
             let kp = self.params.pivot_force(k, v[2]).1;
             add_pad_jacobian(layout, k, s, &self.params, &e.stiffness, &e.damping, kp, e.loads.loaded, &mut *add);
         }
