@@ -32,8 +32,6 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-#[cfg(feature = "cli")]
-pub mod cli;
 pub mod config;
 pub mod dynamics;
 pub mod equilibrium;

@@ -1,6 +1,13 @@
+//! The `tiltpad` command. Its adapter code (`cli`: argument parsing, plots, FMU packaging,
+//! progress bars) is part of this binary crate, not of the library, so that nothing that links
+//! the library (the FMU above all) can carry clap or plotters, whatever features a workspace
+//! build unifies.
+
+mod cli;
+
 fn main() {
     restore_sigpipe();
-    std::process::exit(tiltpad::cli::run(std::env::args_os()));
+    std::process::exit(cli::run(std::env::args_os()));
 }
 
 /// End quietly when the reader of our output goes away (`tiltpad ... | head`), as Unix tools do,

@@ -6,6 +6,8 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
+mod common;
+
 /// The top-level modules of `src/` (files and folders, without `lib.rs` and `main.rs`) and the
 /// text of their non-test code (everything before a `#[cfg(test)]`, comments removed).
 fn modules() -> BTreeMap<String, String> {
@@ -49,14 +51,17 @@ fn modules() -> BTreeMap<String, String> {
     out
 }
 
-/// Module → the modules its code names as `crate::name` or in `use crate::{name, …}`.
+/// Module → the modules its code names as `crate::name` or in `use crate::{name, …}` (or, from
+/// the binary's `cli`, as `tiltpad::name`).
 fn dependencies(mods: &BTreeMap<String, String>) -> BTreeMap<String, BTreeSet<String>> {
     let is_ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
     let mut deps = BTreeMap::new();
     for (m, text) in mods {
         let mut set = BTreeSet::new();
-        for (i, _) in text.match_indices("crate::") {
-            let rest = &text[i + "crate::".len()..];
+        let paths = text.match_indices("crate::").map(|(i, p)| i + p.len());
+        let paths = paths.chain(text.match_indices("tiltpad::").map(|(i, p)| i + p.len()));
+        for start in paths {
+            let rest = &text[start..];
             let names: Vec<&str> = if let Some(group) = rest.strip_prefix('{') {
                 let group = &group[..group.find('}').unwrap_or(group.len())];
                 // Top-level names of the group: the first identifier of each comma-separated part
@@ -147,5 +152,62 @@ fn the_top_level_modules_depend_one_way() {
     assert!(find_cycle(&looped).is_some(), "a planted statics -> thermal -> statics cycle was not found");
     if let Some(cycle) = find_cycle(&deps) {
         panic!("the modules depend on each other in a circle: {}", cycle.join(" -> "));
+    }
+}
+
+/// The layer of each top-level module (docs/contributing.md): the physics core, the simulation
+/// on it, and the adapters that translate.
+fn layer(module: &str) -> u8 {
+    match module {
+        "geometry" | "film" | "flow" | "lubricant" | "statics" | "thermal" | "equilibrium" | "reduction" | "pivot"
+        | "error" | "model" | "single_pad" => 0,
+        "dynamics" => 1,
+        _ => 2,
+    }
+}
+
+#[test]
+fn no_module_uses_a_layer_above_its_own() {
+    let deps = dependencies(&modules());
+    let wrong: Vec<String> = deps
+        .iter()
+        .flat_map(|(from, to)| to.iter().filter(|t| layer(t) > layer(from)).map(move |t| format!("{from} -> {t}")))
+        .collect();
+    assert!(wrong.is_empty(), "uses that point up the layers (core -> simulation -> adapters): {wrong:?}");
+    // The check sees the layers it guards: the simulation does use the core, the adapters both.
+    assert!(deps["dynamics"].contains("film") && deps["rerun"].contains("dynamics"));
+}
+
+/// The command-line code (`src/cli`) belongs to the `tiltpad` binary, not to the library: so no
+/// build of anything that links the library (the FMU above all) can carry clap, plotters,
+/// indicatif or libloading, whatever features a workspace build unifies (issue 25).
+#[test]
+fn the_library_holds_no_command_line_code() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let lib = std::fs::read_to_string(src.join("lib.rs")).unwrap();
+    assert!(!lib.contains("mod cli"), "src/lib.rs declares the cli module");
+    let main = std::fs::read_to_string(src.join("main.rs")).unwrap();
+    assert!(main.contains("mod cli;"), "src/main.rs does not own the cli module");
+    for (module, text) in modules() {
+        if module == "cli" {
+            continue;
+        }
+        for dep in ["clap::", "plotters::", "indicatif::", "libloading::"] {
+            assert!(!text.contains(dep), "library module `{module}` names `{dep}`");
+        }
+    }
+}
+
+/// What a user builds: `cargo build` at the workspace root (both crates, the CLI feature on, so
+/// the library is compiled once with the features unified; `common::fmu_library` builds it so)
+/// leaves an FMU library without any command-line code. Before the CLI moved into the binary,
+/// this library carried clap_builder's code (its codegen units were named in it 17 times).
+#[test]
+fn a_workspace_build_gives_an_fmu_library_without_command_line_code() {
+    let library = common::fmu_library();
+    let bytes = std::fs::read(&library).unwrap();
+    for name in ["clap_builder", "clap_lex", "plotters", "indicatif", "libloading"] {
+        let found = bytes.windows(name.len()).filter(|w| *w == name.as_bytes()).count();
+        assert_eq!(found, 0, "{} names {name} {found} times", library.display());
     }
 }

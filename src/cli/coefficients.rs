@@ -6,12 +6,12 @@ use std::path::PathBuf;
 
 use super::text::{cell, fixed};
 use super::{Failure, Format, operating, parse_list, print_warnings, svg_path};
-use crate::config::{OperatingPoint, load_file};
-use crate::equilibrium::{Equilibrium, equilibrium};
-use crate::error::InputError;
-use crate::model::BearingModel;
-use crate::plausibility;
-use crate::reduction::BearingCoefficients;
+use tiltpad::config::{OperatingPoint, load_file};
+use tiltpad::equilibrium::{Equilibrium, equilibrium};
+use tiltpad::error::InputError;
+use tiltpad::model::BearingModel;
+use tiltpad::plausibility;
+use tiltpad::reduction::BearingCoefficients;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -102,7 +102,7 @@ pub struct EquilibriumOut {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub journal_temperature: Option<f64>,
     /// Thermal model only: fresh oil taken from the supply [m³/s] and the drained oil's mixed
-    /// temperature [°C] (see [`crate::thermal::OilBalance`]).
+    /// temperature [°C] (see [`tiltpad::thermal::OilBalance`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fresh_oil_flow: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -193,7 +193,7 @@ fn rows(m: &nalgebra::Matrix2<f64>) -> [[f64; 2]; 2] {
 pub fn run(a: &Args) -> Result<(), Failure> {
     let (cfg, bearing) = load_file(&a.config)?;
     let speed_rpm = operating::speed_rpm(&cfg, a.speed_rpm)?;
-    let omega = crate::geometry::rpm_to_rad_s(speed_rpm);
+    let omega = tiltpad::geometry::rpm_to_rad_s(speed_rpm);
     let load = match a.sommerfeld {
         Some(s) if !(s.is_finite() && s > 0.0) => {
             return Err(InputError::new("--sommerfeld", s, "a finite number > 0").into());
@@ -265,7 +265,7 @@ pub fn point(
 ) -> Point {
     let b = &model.bearing;
     let w = op.load_magnitude();
-    let oil = b.thermal.as_ref().and_then(|t| crate::thermal::oil_balance(eq, t));
+    let oil = b.thermal.as_ref().and_then(|t| tiltpad::thermal::oil_balance(eq, t));
     Point {
         operating: OperatingOut {
             speed_rpm,

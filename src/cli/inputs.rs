@@ -1,8 +1,8 @@
 //! Command-line syntax of time-domain inputs: `--speed-profile "t0:rpm0,t1:rpm1,..."` and
 //! `--force x|y:AMPLITUDE_N:FREQUENCY_HZ[:PHASE_DEG]`.
 
-use crate::dynamics::{HarmonicForce, SpeedProfile};
-use crate::error::InputError;
+use tiltpad::dynamics::{HarmonicForce, SpeedProfile};
+use tiltpad::error::InputError;
 
 /// Parse `"t0:rpm0,t1:rpm1,..."`.
 pub fn speed_profile(text: &str) -> Result<SpeedProfile, InputError> {
@@ -50,7 +50,7 @@ pub fn harmonic_force(text: &str) -> Result<HarmonicForce, InputError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::rpm_to_rad_s;
+    use tiltpad::geometry::rpm_to_rad_s;
 
     #[test]
     fn parse_profiles_and_forces() {

@@ -22,7 +22,7 @@ mod unbalance;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
 
-use crate::error::{InputError, SolveError};
+use tiltpad::error::{InputError, SolveError};
 
 #[derive(Parser, Debug)]
 #[command(

@@ -6,13 +6,13 @@ use serde::Serialize;
 use super::rotor::{RotorArgs, setup};
 use super::text::{cell, fixed};
 use super::{Failure, Format, operating, print_warnings};
-use crate::config::OperatingPoint;
-use crate::dynamics::ModelKind;
-use crate::dynamics::linear::{Mode, modes, threshold};
-use crate::equilibrium::equilibrium;
-use crate::geometry::{rad_s_to_rpm, rpm_to_rad_s};
-use crate::model::BearingModel;
-use crate::plausibility;
+use tiltpad::config::OperatingPoint;
+use tiltpad::dynamics::ModelKind;
+use tiltpad::dynamics::linear::{Mode, modes, threshold};
+use tiltpad::equilibrium::equilibrium;
+use tiltpad::geometry::{rad_s_to_rpm, rpm_to_rad_s};
+use tiltpad::model::BearingModel;
+use tiltpad::plausibility;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -181,8 +181,8 @@ fn print(format: Format, results: &[ModelModes], header: &str) {
 /// `tiltpad modes MACHINE.json`: the whole rotor on its bearings at their shared static
 /// equilibrium. On one bearing the synchronous and the KC model (pad DOFs kept); on several, the
 /// synchronous model (the bearings' eight coefficients at their equilibria).
-fn run_machine(a: &Args, m: crate::config::machine::Machine) -> Result<(), Failure> {
-    use crate::dynamics::machine::{machine_equilibrium, machine_modes, machine_threshold};
+fn run_machine(a: &Args, m: tiltpad::config::machine::Machine) -> Result<(), Failure> {
+    use tiltpad::dynamics::machine::{machine_equilibrium, machine_modes, machine_threshold};
     let rpm = super::rotor::machine_speed_rpm(&m, a.speed_rpm)?;
     let omega = rpm_to_rad_s(rpm);
     let mut models: Vec<BearingModel> = m.bearings.iter().map(|(_, b)| BearingModel::new(b.clone())).collect();

@@ -3,8 +3,8 @@
 //! A value from the file is checked (and reported) by its path in the file when the file is
 //! loaded; a value from a flag is checked here and reported by the flag.
 
-use crate::config::BearingConfig;
-use crate::error::InputError;
+use tiltpad::config::BearingConfig;
+use tiltpad::error::InputError;
 
 /// Speed [rpm]: `--speed-rpm`, else the file's `operating.speed_rpm`.
 pub fn speed_rpm(cfg: &BearingConfig, flag: Option<f64>) -> Result<f64, InputError> {

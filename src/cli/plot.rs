@@ -6,15 +6,15 @@ use plotters::prelude::*;
 use std::path::Path;
 
 use super::coefficients::Point;
-use crate::reduction::BearingCoefficients;
+use tiltpad::reduction::BearingCoefficients;
 
-/// One colour per coefficient term xx, xy, yx, yy (`crate::palette::TERMS`).
+/// One colour per coefficient term xx, xy, yx, yy (`tiltpad::palette::TERMS`).
 const TERM_COLOURS: [RGBColor; 4] = {
-    let t = crate::palette::TERMS;
+    let t = tiltpad::palette::TERMS;
     [rgb(t[0]), rgb(t[1]), rgb(t[2]), rgb(t[3])]
 };
 /// Axes, frames and reference lines.
-const INK: RGBColor = rgb(crate::palette::INK);
+const INK: RGBColor = rgb(tiltpad::palette::INK);
 
 /// A palette colour for plotters.
 pub(crate) const fn rgb(c: [u8; 3]) -> RGBColor {
@@ -314,8 +314,8 @@ pub fn bode_svg(
 ) -> Result<(), String> {
     type Series<'a> = (&'a str, RGBColor, &'a [(f64, super::unbalance::Response)]);
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
-        let stations: Vec<Series> = std::iter::once(("journal", rgb(crate::palette::JOURNAL), journal))
-            .chain(disk.map(|d| ("disk", rgb(crate::palette::DISK), d)))
+        let stations: Vec<Series> = std::iter::once(("journal", rgb(tiltpad::palette::JOURNAL), journal))
+            .chain(disk.map(|d| ("disk", rgb(tiltpad::palette::DISK), d)))
             .collect();
         let height = 300 * (stations.len() as u32 + 1) + 40;
         let root = SVGBackend::new(path, (900, height)).into_drawing_area();

@@ -13,8 +13,8 @@ use plotters::prelude::*;
 use std::f64::consts::PI;
 use std::path::Path;
 
-use crate::dynamics::Simulation;
-use crate::geometry::rad_s_to_rpm;
+use tiltpad::dynamics::Simulation;
+use tiltpad::geometry::rad_s_to_rpm;
 
 /// What a plot keeps of one output row.
 #[derive(Debug, Clone, Copy)]
@@ -161,11 +161,11 @@ pub struct TimePlot {
     samples: Vec<Sample>,
 }
 
-/// The stations' colours (`crate::palette`): a colour is a station in every panel, the line
+/// The stations' colours (`tiltpad::palette`): a colour is a station in every panel, the line
 /// (solid x, dashed y) its axis.
-const JOURNAL: RGBColor = super::plot::rgb(crate::palette::JOURNAL);
-const DISK: RGBColor = super::plot::rgb(crate::palette::DISK);
-const INK: RGBColor = super::plot::rgb(crate::palette::INK);
+const JOURNAL: RGBColor = super::plot::rgb(tiltpad::palette::JOURNAL);
+const DISK: RGBColor = super::plot::rgb(tiltpad::palette::DISK);
+const INK: RGBColor = super::plot::rgb(tiltpad::palette::INK);
 
 impl TimePlot {
     pub fn new(equilibrium: [f64; 2], run_up: bool) -> Self {

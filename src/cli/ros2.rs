@@ -4,9 +4,9 @@ use super::Failure;
 use super::operating;
 use super::rotor::{RotorArgs, setup};
 use super::simulate::{IntegratorChoice, ModelChoice};
-use crate::dynamics::{Inputs, ModelKind, Settings, Simulation, SpeedProfile};
-use crate::error::InputError;
-use crate::ros2::{Options, Pace, run};
+use tiltpad::dynamics::{Inputs, ModelKind, Settings, Simulation, SpeedProfile};
+use tiltpad::error::InputError;
+use tiltpad::ros2::{Options, Pace, run};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -78,7 +78,7 @@ pub fn run_node(a: &Args) -> Result<(), Failure> {
     let speed = SpeedProfile::constant_rpm(rpm)?;
     let inputs = Inputs { speed, static_load: load, external: [0.0, 0.0], harmonics: vec![] };
     let settings = Settings { integrator: a.integrator.into(), ..Settings::default() };
-    let store = std::sync::Arc::new(crate::table_cache::DiskStore::default_place());
+    let store = std::sync::Arc::new(tiltpad::table_cache::DiskStore::default_place());
     let sim = Simulation::new_with_store(bearing, rotor, kind, inputs, settings, store)
         .map_err(|e| Failure::Io(e.to_string()))?;
     let options = Options {
@@ -93,9 +93,9 @@ pub fn run_node(a: &Args) -> Result<(), Failure> {
     #[cfg(feature = "rerun")]
     let mut stream = match &a.rerun {
         Some(t) => {
-            let target = crate::rerun::Target::parse(t)?;
+            let target = tiltpad::rerun::Target::parse(t)?;
             let name = format!("{kind:?}").to_lowercase();
-            Some(crate::rerun::Streamer::for_simulation(&target, &sim, &[name.as_str()], 1).map_err(Failure::Io)?)
+            Some(tiltpad::rerun::Streamer::for_simulation(&target, &sim, &[name.as_str()], 1).map_err(Failure::Io)?)
         }
         None => None,
     };

@@ -3,11 +3,11 @@
 use std::path::PathBuf;
 
 use super::{Failure, operating};
-use crate::config::{BearingConfig, load_file};
-use crate::dynamics::rotor::RotorKindName;
-use crate::dynamics::{Rotor, RotorConfig};
-use crate::error::InputError;
-use crate::geometry::Bearing;
+use tiltpad::config::{BearingConfig, load_file};
+use tiltpad::dynamics::rotor::RotorKindName;
+use tiltpad::dynamics::{Rotor, RotorConfig};
+use tiltpad::error::InputError;
+use tiltpad::geometry::Bearing;
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RotorChoice {
@@ -106,9 +106,9 @@ pub fn setup(a: &RotorArgs, unbalance: Option<f64>) -> Result<RotorSetup, Failur
 /// The machine file `a.config` names, if it is one (a rotor of matrices on its bearings, see
 /// `config::machine`), with the flags that apply to it (`--cross-coupling`; the others describe a
 /// bearing file's rotor and are refused).
-pub fn machine(a: &RotorArgs) -> Result<Option<crate::config::machine::Machine>, Failure> {
+pub fn machine(a: &RotorArgs) -> Result<Option<tiltpad::config::machine::Machine>, Failure> {
     let Ok(text) = std::fs::read_to_string(&a.config) else { return Ok(None) };
-    if !crate::config::machine::is_machine(&text) {
+    if !tiltpad::config::machine::is_machine(&text) {
         return Ok(None);
     }
     for (flag, given) in [("--rotor", a.rotor.is_some()), ("--mass", a.mass.is_some()), ("--load", a.load.is_some())] {
@@ -121,7 +121,7 @@ pub fn machine(a: &RotorArgs) -> Result<Option<crate::config::machine::Machine>,
             .into());
         }
     }
-    let mut m = crate::config::machine::load_machine(&a.config)?;
+    let mut m = tiltpad::config::machine::load_machine(&a.config)?;
     if let Some(q) = a.cross_coupling {
         if !q.is_finite() {
             return Err(InputError::new("--cross-coupling", q, "a finite stiffness in N/m").into());
@@ -132,7 +132,7 @@ pub fn machine(a: &RotorArgs) -> Result<Option<crate::config::machine::Machine>,
 }
 
 /// The speed of a machine [rpm]: `--speed-rpm`, else the file's `operating.speed_rpm`.
-pub fn machine_speed_rpm(m: &crate::config::machine::Machine, flag: Option<f64>) -> Result<f64, InputError> {
+pub fn machine_speed_rpm(m: &tiltpad::config::machine::Machine, flag: Option<f64>) -> Result<f64, InputError> {
     match (flag, m.speed_rpm) {
         (Some(rpm), _) if !(rpm.is_finite() && rpm > 0.0) => {
             Err(InputError::new("--speed-rpm", rpm, "a finite speed > 0 rpm"))

@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use super::plot_time::{Sample, TimePlot};
 use super::rotor::{RotorArgs, setup};
 use super::{Failure, operating, print_warnings, svg_path};
-use crate::dynamics::{Inputs, ModelKind, Settings, SimError, Simulation, SpeedProfile, record};
-use crate::error::InputError;
-use crate::plausibility;
+use tiltpad::dynamics::{Inputs, ModelKind, Settings, SimError, Simulation, SpeedProfile, record};
+use tiltpad::error::InputError;
+use tiltpad::plausibility;
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModelChoice {
@@ -40,11 +40,11 @@ pub enum IntegratorChoice {
     Dopri5,
 }
 
-impl From<IntegratorChoice> for crate::dynamics::IntegratorKind {
+impl From<IntegratorChoice> for tiltpad::dynamics::IntegratorKind {
     fn from(c: IntegratorChoice) -> Self {
         match c {
-            IntegratorChoice::Ros34pw2 => crate::dynamics::IntegratorKind::Ros34pw2,
-            IntegratorChoice::Dopri5 => crate::dynamics::IntegratorKind::Dopri5,
+            IntegratorChoice::Ros34pw2 => tiltpad::dynamics::IntegratorKind::Ros34pw2,
+            IntegratorChoice::Dopri5 => tiltpad::dynamics::IntegratorKind::Dopri5,
         }
     }
 }
@@ -77,7 +77,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1e-4)]
     pub output_interval: f64,
     /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = crate::dynamics::DEFAULT_RTOL)]
+    #[arg(long, default_value_t = tiltpad::dynamics::DEFAULT_RTOL)]
     pub rtol: f64,
     /// The time integrator.
     #[arg(long, value_enum, default_value_t = IntegratorChoice::Ros34pw2)]
@@ -97,7 +97,7 @@ pub struct Args {
     pub rerun_rate: f64,
 }
 
-/// One row of the record ([`crate::dynamics::record`]) as CSV.
+/// One row of the record ([`tiltpad::dynamics::record`]) as CSV.
 fn csv_row(
     sim: &mut Simulation,
     out: &mut dyn Write,
@@ -153,7 +153,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     let mut settings = Settings::default();
     settings.tolerances.rtol = a.rtol;
     settings.integrator = a.integrator.into();
-    let store = std::sync::Arc::new(crate::table_cache::DiskStore::default_place());
+    let store = std::sync::Arc::new(tiltpad::table_cache::DiskStore::default_place());
     let mut sim = if let Some(m) = super::rotor::machine(&a.rotor)? {
         // A rotor of matrices on one bearing; its statics load the bearing.
         if a.unbalance.is_some() {
@@ -217,14 +217,14 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     #[cfg(feature = "rerun")]
     let mut stream = match &a.rerun {
         Some(t) => {
-            let target = crate::rerun::Target::parse(t)?;
+            let target = tiltpad::rerun::Target::parse(t)?;
             if !(a.rerun_rate.is_finite() && a.rerun_rate > 0.0) {
                 return Err(InputError::new("--rerun-rate", a.rerun_rate, "a rate > 0 per simulated second").into());
             }
             let every = (1.0 / (a.rerun_rate * a.output_interval)).round().max(1.0) as usize;
             let name = format!("{kind:?}").to_lowercase();
             let s =
-                crate::rerun::Streamer::for_simulation(&target, &sim, &[name.as_str()], every).map_err(Failure::Io)?;
+                tiltpad::rerun::Streamer::for_simulation(&target, &sim, &[name.as_str()], every).map_err(Failure::Io)?;
             eprintln!("streaming to Rerun every {every} output row(s), clearance drawn x{}", s.magnification());
             Some(s)
         }
@@ -296,7 +296,7 @@ fn sim_title(config: &std::path::Path) -> String {
 }
 
 #[cfg(feature = "rerun")]
-fn log_state(stream: &mut Option<crate::rerun::Streamer>, sim: &Simulation) {
+fn log_state(stream: &mut Option<tiltpad::rerun::Streamer>, sim: &Simulation) {
     if let Some(s) = stream.as_mut() {
         s.record(0, sim);
     }

@@ -10,11 +10,11 @@ use std::path::PathBuf;
 use super::coefficients::{CONVENTIONS, OutputArgs, Point, csv_header, point, print_csv_rows, print_table};
 use super::text::fixed;
 use super::{Failure, Format, operating, print_warnings, svg_path};
-use crate::config::{OperatingPoint, load_file};
-use crate::equilibrium::equilibrium;
-use crate::error::InputError;
-use crate::model::BearingModel;
-use crate::plausibility;
+use tiltpad::config::{OperatingPoint, load_file};
+use tiltpad::equilibrium::equilibrium;
+use tiltpad::error::InputError;
+use tiltpad::model::BearingModel;
+use tiltpad::plausibility;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {

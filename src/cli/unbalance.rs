@@ -11,14 +11,14 @@ use std::path::PathBuf;
 use super::rotor::{RotorArgs, setup};
 use super::text::fixed;
 use super::{Failure, Format, print_warnings, svg_path};
-use crate::config::OperatingPoint;
-use crate::dynamics::ModelKind;
-use crate::dynamics::linear::harmonic_response;
-use crate::equilibrium::equilibrium;
-use crate::error::InputError;
-use crate::geometry::rpm_to_rad_s;
-use crate::model::BearingModel;
-use crate::plausibility;
+use tiltpad::config::OperatingPoint;
+use tiltpad::dynamics::ModelKind;
+use tiltpad::dynamics::linear::harmonic_response;
+use tiltpad::equilibrium::equilibrium;
+use tiltpad::error::InputError;
+use tiltpad::geometry::rpm_to_rad_s;
+use tiltpad::model::BearingModel;
+use tiltpad::plausibility;
 use nalgebra::Complex;
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]

@@ -43,9 +43,11 @@ pub fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// The tiltpad-fmu shared library, built for this test's profile and target directory on first
-/// use (`cargo build -p tiltpad-fmu`, a no-op when it is up to date). `cargo test` builds the FMU
-/// crate's cdylib only under `deps/`, and not at all with `-p tiltpad`, so the tests make sure of
-/// it themselves: `cargo test --release` passes on a fresh clone with nothing built before.
+/// use as a user builds it: `cargo build` at the workspace root (both crates, features unified;
+/// a no-op when it is up to date, and it reuses the library the tests were compiled against).
+/// `cargo test` builds the FMU crate's cdylib only under `deps/`, and not at all with
+/// `-p tiltpad`, so the tests make sure of it themselves: `cargo test --release` passes on a
+/// fresh clone with nothing built before.
 pub fn fmu_library() -> std::path::PathBuf {
     static LIBRARY: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
     LIBRARY
@@ -57,7 +59,7 @@ pub fn fmu_library() -> std::path::PathBuf {
             let profile = profile_dir.file_name().unwrap().to_string_lossy().into_owned();
             let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
             let mut cmd = std::process::Command::new(cargo);
-            cmd.args(["build", "--quiet", "-p", "tiltpad-fmu"]);
+            cmd.args(["build", "--quiet"]);
             match profile.as_str() {
                 "debug" => {}
                 "release" => {
@@ -74,11 +76,11 @@ pub fn fmu_library() -> std::path::PathBuf {
                 .expect("cargo to build the FMU library");
             assert!(
                 out.status.success(),
-                "building the FMU library (cargo build -p tiltpad-fmu) failed:\n{}",
+                "building the FMU library (cargo build) failed:\n{}",
                 String::from_utf8_lossy(&out.stderr)
             );
             let lib = profile_dir.join("libtiltpad_fmu.so");
-            assert!(lib.is_file(), "{} is missing after cargo build -p tiltpad-fmu", lib.display());
+            assert!(lib.is_file(), "{} is missing after cargo build", lib.display());
             lib
         })
         .clone()
