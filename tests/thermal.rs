@@ -194,6 +194,8 @@ fn bad_thermal_input_is_named() {
 fn fillon_1992_peak_pad_temperatures() {
     let cfg = common::example_config("fillon-1992-thd.json");
     let b = cfg.validate().unwrap();
+    let lubricant = b.thermal.as_ref().unwrap().lubricant;
+    let rho_c = lubricant.density * lubricant.specific_heat;
     let mut model = BearingModel::new(b);
     // The last column: ROSS 2.3.0's thermal `TiltingPad` on the same case, its power loss [W] (a
     // peer, not the truth: its energy equation conducts heat into pad and shaft, its viscosity law is
@@ -221,9 +223,21 @@ fn fillon_1992_peak_pad_temperatures() {
         // Power loss within 5 % of the peer's (observed −0.8 to −3.1 %).
         let dp = eq.power_loss() / ross_power - 1.0;
         assert!(dp.abs() < 0.05, "{rpm} rpm: power {} W against ROSS {ross_power} W ({dp:+.3})", eq.power_loss());
+        // The adiabatic film's own bound, per pad: the oil heats only (T ≥ T_inlet everywhere,
+        // and the bulk temperature rises along the flow, so its peak is at the trailing edge),
+        // so the pad's heat ρc (Q_out (T_te − T_in) + Σ Q_side (T − T_in)) is at least
+        // ρc Q_out (T_max − T_in): T_max ≤ T_in + P / (ρ c Q_out).
+        for (k, pad) in eq.pads.iter().enumerate().filter(|(_, p)| !p.unloaded) {
+            let t = pad.thermal.unwrap();
+            let bound = t.inlet + pad.flow.power_loss / (rho_c * pad.flow.outlet);
+            println!("  pad {k}: T_max {:.2} °C, energy bound {bound:.2} °C", t.max);
+            assert!(t.max <= bound * (1.0 + 1e-9), "{rpm} rpm, pad {k}: T_max {} above the energy bound {bound}", t.max);
+        }
         if rpm <= 2000.0 {
-            // Conduction neglected: hotter than the measurement.
+            // Conduction neglected: hotter than the measurement, by 14.6 K at 1000 rpm and 6.4 K
+            // at 2000 rpm (observed); more than 20 K over it would be heat the film cannot make.
             assert!(t_max > measured, "{rpm} rpm: adiabatic {t_max} below the measured {measured}");
+            assert!(t_max < measured + 20.0, "{rpm} rpm: adiabatic {t_max} more than 20 K above {measured}");
         } else {
             // Convection-dominated: within [TEHD − 3 K, measured + 3 K] (observed 68.1 and 70.3 °C).
             assert!(
