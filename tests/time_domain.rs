@@ -197,8 +197,6 @@ fn state_round_trip_is_bit_identical_and_runs_are_deterministic() {
     let h = HarmonicForce { axis: 1, amplitude: 300.0, frequency: 45.0, phase: 0.3 };
     let mut rotor = Rotor::rigid(80.0);
     rotor.unbalance = 2e-4;
-    let make =
-        || Simulation::new(b.clone(), rotor, ModelKind::Nonlinear, inputs(vec![h]), Settings::default()).unwrap();
     let run = |sim: &mut Simulation, n: usize| -> Vec<[f64; 4]> {
         (0..n)
             .map(|_| {
@@ -207,19 +205,23 @@ fn state_round_trip_is_bit_identical_and_runs_are_deterministic() {
             })
             .collect()
     };
-    let mut a = make();
-    let whole = run(&mut a, 40);
-    let mut b1 = make();
-    let first = run(&mut b1, 20);
-    let saved = serde_json::to_string(b1.state()).unwrap();
-    let mut b2 = make();
-    b2.set_state(serde_json::from_str(&saved).unwrap()).unwrap();
-    let second = run(&mut b2, 20);
-    let joined: Vec<[f64; 4]> = first.into_iter().chain(second).collect();
-    assert_eq!(whole, joined, "restored run differs");
-    assert_eq!(a.state(), b2.state());
-    let mut c = make();
-    assert_eq!(run(&mut c, 40), whole, "two runs differ");
+    for integrator in IntegratorKind::ALL {
+        let settings = Settings { integrator, ..Settings::default() };
+        let make = || Simulation::new(b.clone(), rotor, ModelKind::Nonlinear, inputs(vec![h]), settings).unwrap();
+        let mut a = make();
+        let whole = run(&mut a, 40);
+        let mut b1 = make();
+        let first = run(&mut b1, 20);
+        let saved = serde_json::to_string(b1.state()).unwrap();
+        let mut b2 = make();
+        b2.set_state(serde_json::from_str(&saved).unwrap()).unwrap();
+        let second = run(&mut b2, 20);
+        let joined: Vec<[f64; 4]> = first.into_iter().chain(second).collect();
+        assert_eq!(whole, joined, "{integrator:?}: restored run differs");
+        assert_eq!(a.state(), b2.state(), "{integrator:?}");
+        let mut c = make();
+        assert_eq!(run(&mut c, 40), whole, "{integrator:?}: two runs differ");
+    }
 }
 
 /// The journal's (x, y) about the equilibrium every `interval` for `duration`, from rest at the
@@ -323,7 +325,7 @@ fn massless_rates_are_a_function_of_the_state_not_of_their_warm_start() {
     let b = common::example("five-pad-lbp.json");
     let mut rotor = Rotor::rigid(50.0);
     rotor.unbalance = 2e-3;
-    for integrator in [IntegratorKind::Ros34pw2, IntegratorKind::Dopri5] {
+    for integrator in IntegratorKind::ALL {
         let settings = Settings { integrator, ..Settings::default() };
         let mut a = Simulation::new(b.clone(), rotor, ModelKind::Nonlinear, inputs(vec![]), settings).unwrap();
         a.step(2e-3).unwrap();

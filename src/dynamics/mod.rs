@@ -44,7 +44,7 @@ use crate::error::{InputError, SolveError};
 use crate::geometry::Bearing;
 use crate::model::BearingModel;
 use bearing::BearingDynamics;
-use integrator::{AdvanceError, DormandPrince, Ode, Rosenbrock, RosenbrockMemory, Stats};
+use integrator::{AdvanceError, Ode, Point, StepMemory, Stats, Stepper};
 pub use layout::Massless;
 use layout::{ANGLE, StateLayout};
 use rotor::{SavedAs, StateSize};
@@ -81,7 +81,7 @@ pub struct SimState {
     /// The Rosenbrock integrator's memory (its last step, Jacobian and step control), when it
     /// has integrated beyond `time`.
     #[serde(default)]
-    pub lookahead: Option<Box<RosenbrockMemory>>,
+    pub lookahead: Option<Box<StepMemory>>,
 }
 
 impl SimState {
@@ -346,12 +346,6 @@ impl From<InputError> for SimError {
     }
 }
 
-/// Integrator work storage.
-enum Work {
-    Dopri5(DormandPrince),
-    Rosenbrock(Box<Rosenbrock>),
-}
-
 /// How far below the groove pressure the film of a pad flooded at equilibrium may fall in the
 /// time domain before it cavitates [Pa]: the oil supply's gauge pressure, 1 bar (tilting-pad
 /// bearings are fed at about 0.7–2 bar). Cavitation at the groove pressure would make such a
@@ -380,7 +374,8 @@ pub struct Simulation {
     rates: Vec<PadRates>,
     y: Vec<f64>,
     scale: Vec<f64>,
-    work: Work,
+    /// The integration method and its work storage.
+    stepper: Box<dyn Stepper>,
     /// Outputs at the current state.
     last: Evaluation,
     /// Right-hand-side evaluations so far (for benchmarks and reports).
@@ -672,12 +667,7 @@ impl Simulation {
         };
         let min_film = settings.min_film_fraction * clearance;
         let system = System::new(layout, rotor, dynamics, prescribed, min_film);
-        let work = match settings.integrator {
-            IntegratorKind::Dopri5 => Work::Dopri5(DormandPrince::new(n)),
-            IntegratorKind::Ros34pw2 => {
-                Work::Rosenbrock(Box::new(Rosenbrock::new(n, system.outputs_len() + STEP_END_OUTPUTS)))
-            }
-        };
+        let stepper = integrator::stepper(settings.integrator, n, system.outputs_len() + STEP_END_OUTPUTS);
         let mut state = state;
         let rest = system.rotor.rest_states([eq.x, eq.y]);
         match system.rotor.saved_as() {
@@ -696,7 +686,7 @@ impl Simulation {
             state,
             y: vec![0.0; n],
             scale,
-            work,
+            stepper,
             last: Evaluation::default(),
             evaluations: 0,
             jacobians: 0,
@@ -923,7 +913,7 @@ impl Simulation {
         check_state_values(&state)?;
         self.check_constant_fields(&state)?;
         if let Some(m) = &state.lookahead {
-            if m.end.y.len() != self.y.len() || matches!(self.work, Work::Dopri5(_)) {
+            if m.end.y.len() != self.y.len() || !self.stepper.keeps_memory() {
                 return Err(InputError::new("state", "integrator memory", "a state of the same model and integrator"));
             }
             m.check(self.y.len(), self.system.outputs_len() + STEP_END_OUTPUTS)
@@ -1101,7 +1091,7 @@ impl Simulation {
     /// an earlier Jacobian, within their size). An injected 1e307 came back as bearing_force_y.
     /// The state Jacobian is not checked: it only shapes the steps (a W-method keeps its order
     /// with any Jacobian), never a value returned.
-    fn check_memory(&mut self, m: &RosenbrockMemory) -> Result<(), InputError> {
+    fn check_memory(&mut self, m: &StepMemory) -> Result<(), InputError> {
         let n = self.y.len();
         let sloped = self.system.outputs_len();
         let nout = sloped + STEP_END_OUTPUTS;
@@ -1335,7 +1325,7 @@ impl Simulation {
 
     /// The state and outputs at the current time from the Rosenbrock memory (the dense output of
     /// the step containing it); a linear model's outputs evaluated exactly there.
-    fn load_memory(&mut self, memory: &RosenbrockMemory) -> Result<(), SolveError> {
+    fn load_memory(&mut self, memory: &StepMemory) -> Result<(), SolveError> {
         let time = self.state.time;
         let pads = self.state.pads.len();
         let mut y = vec![0.0; self.y.len()];
@@ -1391,10 +1381,7 @@ impl Simulation {
         // restored state continues bit-identically).
         self.system.bearing.reset_warm_starts();
         self.deadline = self.time_budget.map(|b| std::time::Instant::now() + b);
-        let result = match self.work {
-            Work::Dopri5(_) => self.step_dopri5(t_end),
-            Work::Rosenbrock(_) => self.step_rosenbrock(t_end),
-        };
+        let result = self.advance(t_end);
         match result {
             Ok(stats) => {
                 self.evaluations += stats.evaluations;
@@ -1425,92 +1412,54 @@ impl Simulation {
         }
     }
 
-    fn step_dopri5(&mut self, t_end: f64) -> Result<Stats, (Stats, AdvanceError<SolveError>)> {
+    /// Advance the state to `t_end` with the simulation's method; the state and outputs are
+    /// then those at the time reached (the last good state on error).
+    fn advance(&mut self, t_end: f64) -> Result<Stats, (Stats, AdvanceError<SolveError>)> {
         self.pack();
-        let Work::Dopri5(dp) = &mut self.work else { unreachable!("dopri5 work") };
-        let mut t = self.state.time;
-        let mut h = self.state.next_step;
-        let tol = self.settings.tolerances;
-        let mut y = std::mem::take(&mut self.y);
-        let warm = self.rates.clone();
-        let mut ode = SystemOde::new(&mut self.system, &self.inputs, &warm);
-        let mut last = self.last.clone();
-        let min_film = ode.system.min_film;
-        let scale = &self.scale;
-        let mut out = vec![0.0; ode.outputs_len()];
-        let deadline = self.deadline;
-        let result = dp.advance(&mut t, &mut y, t_end, &mut h, scale, &tol, deadline, |tt, yy, dy| {
-            ode.rhs(tt, yy, dy, &mut out)?;
-            if ode.eval.bearing.min_film < min_film {
-                return Err(SolveError::FilmCollapse {
-                    detail: format!("the minimum film fell below its limit of {min_film:.4e} m"),
-                });
-            }
-            last = ode.eval.clone();
-            Ok(())
-        });
-        self.state.time = t;
-        self.state.next_step = h;
-        // The last evaluation is the step's end (Dormand–Prince's last stage lands on it).
-        if result.is_ok() {
-            last.flow = self.system.last_flows(self.inputs.speed.at(t).0).unwrap_or_default();
-        }
-        let rates = last.rates.clone();
-        self.unpack(&y, &rates);
-        self.y = y;
-        match result {
-            Ok(stats) => {
-                self.rates = rates;
-                self.last = last;
-                Ok(Stats { evaluations: stats.evaluations, ..stats })
-            }
-            Err(e) => Err((Stats::default(), e)),
-        }
-    }
-
-    fn step_rosenbrock(&mut self, t_end: f64) -> Result<Stats, (Stats, AdvanceError<SolveError>)> {
-        self.pack();
-        let Work::Rosenbrock(rb) = &mut self.work else { unreachable!("rosenbrock work") };
         let tol = self.settings.tolerances;
         let mut stats = Stats::default();
         let warm = self.rates.clone();
-        let mut memory = match self.state.lookahead.take() {
-            Some(m) => *m,
-            None => {
-                let y = self.y.clone();
-                let mut ode = SystemOde::new(&mut self.system, &self.inputs, &warm);
-                let h = self.state.next_step.max(1e-6);
-                rb.start(&mut ode, self.state.time, &y, h, &mut stats)
-                    .map_err(|error| (stats, AdvanceError::Rhs { error, time: self.state.time }))?
-            }
-        };
+        let mut at = Point { t: self.state.time, y: std::mem::take(&mut self.y), h: self.state.next_step };
+        let mut memory = self.state.lookahead.take();
         let mut ode = SystemOde::new(&mut self.system, &self.inputs, &warm);
         ode.deadline = self.deadline;
-        let result = rb.advance(&mut ode, &mut memory, t_end, &self.scale, &tol, self.deadline);
-        let (time, outcome) = match result {
-            Ok(s) => {
-                stats.evaluations += s.evaluations;
-                stats.jacobians += s.jacobians;
-                (t_end, Ok(()))
+        let result =
+            self.stepper.integrate(&mut ode, &mut at, &mut memory, t_end, &self.scale, &tol, self.deadline, &mut stats);
+        // A method without memory made its last evaluation at the state it reached.
+        let last = match (&memory, &result) {
+            (None, Ok(())) if stats.evaluations > 0 => {
+                let mut out = vec![0.0; ode.outputs_len()];
+                ode.step_end(&mut out);
+                Some(ode.eval.clone())
             }
-            Err(AdvanceError::Limit { time, reason }) => (time, Err(AdvanceError::Limit { time, reason })),
-            Err(e) => {
-                // The last accepted step's end is the last good state.
-                let t = memory.end.t.min(t_end);
-                (t, Err(e))
-            }
+            _ => None,
         };
+        let Point { t: time, y, h } = at;
         self.state.time = time;
-        self.state.next_step = memory.h;
-        if let Err(error) = self.load_memory(&memory) {
-            return Err((stats, AdvanceError::Rhs { error, time }));
-        }
-        match outcome {
-            Ok(()) => {
-                self.state.lookahead = Some(Box::new(memory));
-                Ok(stats)
+        self.state.next_step = h;
+        self.y = y;
+        match memory {
+            Some(memory) => {
+                if let Err(error) = self.load_memory(&memory) {
+                    return Err((stats, AdvanceError::Rhs { error, time }));
+                }
+                result.map(|()| {
+                    self.state.lookahead = Some(memory);
+                    stats
+                })
+                .map_err(|e| (stats, e))
             }
-            Err(e) => Err((stats, e)),
+            None => {
+                let y = std::mem::take(&mut self.y);
+                let rates = last.as_ref().map_or_else(|| self.rates.clone(), |l| l.rates.clone());
+                self.unpack(&y, &rates);
+                self.y = y;
+                if let Some(last) = last {
+                    self.rates = rates;
+                    self.last = last;
+                }
+                result.map(|()| stats).map_err(|e| (stats, e))
+            }
         }
     }
 }

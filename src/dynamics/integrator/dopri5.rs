@@ -9,7 +9,8 @@
 //! is accepted, so the last valid state survives a failure. Deterministic: the same inputs give
 //! bit-identical results.
 
-use super::{AdvanceError, Stats, Tolerances};
+use super::{AdvanceError, IntegratorKind, Ode, Point, StepMemory, Stats, Stepper, Tolerances};
+use crate::error::SolveError;
 
 // Dormand–Prince coefficients.
 const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
@@ -133,6 +134,50 @@ impl DormandPrince {
             }
         }
         Ok(stats)
+    }
+}
+
+impl Stepper for DormandPrince {
+    fn kind(&self) -> IntegratorKind {
+        IntegratorKind::Dopri5
+    }
+
+    /// It lands on the time asked for and starts every advance afresh (its first stage again).
+    fn keeps_memory(&self) -> bool {
+        false
+    }
+
+    fn integrate(
+        &mut self,
+        ode: &mut dyn Ode,
+        at: &mut Point,
+        memory: &mut Option<Box<StepMemory>>,
+        t_end: f64,
+        scale: &[f64],
+        tol: &Tolerances,
+        deadline: Option<std::time::Instant>,
+        stats: &mut Stats,
+    ) -> Result<(), AdvanceError<SolveError>> {
+        *memory = None;
+        let mut out = vec![0.0; ode.outputs_len()];
+        let Point { t, y, h } = at;
+        // An explicit method has no dense output to locate the film limit on: a stage beyond it
+        // fails, and the step is shortened until it ends before the limit.
+        let s = self.advance(t, y, t_end, h, scale, tol, deadline, |tt, yy, dy| {
+            ode.rhs(tt, yy, dy, &mut out)?;
+            let margin = ode.margin(tt, yy);
+            if margin < 0.0 {
+                return Err(SolveError::FilmCollapse {
+                    detail: format!("the minimum film fell below its limit (by {:.4e} m)", -margin),
+                });
+            }
+            Ok(())
+        })?;
+        stats.evaluations += s.evaluations;
+        stats.jacobians += s.jacobians;
+        stats.accepted += s.accepted;
+        stats.rejected += s.rejected;
+        Ok(())
     }
 }
 

@@ -31,7 +31,7 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use super::{AdvanceError, Ode, Stats, Tolerances};
+use super::{Point, Stepper, IntegratorKind, AdvanceError, Ode, Stats, Tolerances};
 use crate::error::SolveError;
 
 const GAMMA: f64 = 0.435_866_521_508_459;
@@ -67,7 +67,7 @@ pub struct StepEnd {
 
 /// Everything the method carries from step to step: restoring it continues bit-identically.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RosenbrockMemory {
+pub struct StepMemory {
     /// The last accepted step [start, end]; the integration continues from `end`.
     pub start: StepEnd,
     pub end: StepEnd,
@@ -85,7 +85,7 @@ pub struct RosenbrockMemory {
     pub jacobian_age: Option<usize>,
 }
 
-impl RosenbrockMemory {
+impl StepMemory {
     /// The memory of a system with `n` states and `outputs` outputs, all values finite and the
     /// step ordered (a memory read back from outside is checked before it is integrated from).
     pub fn check(&self, n: usize, outputs: usize) -> Result<(), String> {
@@ -150,7 +150,7 @@ impl Rosenbrock {
         }
     }
 
-    fn load_mass(&mut self, ode: &impl Ode) {
+    fn load_mass(&mut self, ode: &(impl Ode + ?Sized)) {
         for (m, &a) in self.mass.iter_mut().zip(ode.algebraic()) {
             *m = if a { 0.0 } else { 1.0 };
         }
@@ -159,10 +159,10 @@ impl Rosenbrock {
     /// Take the Jacobian at (t, y) into the work storage and the memory.
     fn take_jacobian(
         &mut self,
-        ode: &mut impl Ode,
+        ode: &mut (impl Ode + ?Sized),
         t: f64,
         y: &[f64],
-        mem: &mut RosenbrockMemory,
+        mem: &mut StepMemory,
     ) -> Result<(), SolveError> {
         ode.jacobian(t, y, &mut self.jac, &mut self.out_jac)?;
         mem.jacobian.clear();
@@ -174,7 +174,7 @@ impl Rosenbrock {
     }
 
     /// The derivative and output slopes at a step end whose `f` is in `f_end`.
-    fn complete_end(&self, ode: &impl Ode, end: &mut StepEnd, f_end: &[f64], out: &[f64]) {
+    fn complete_end(&self, ode: &(impl Ode + ?Sized), end: &mut StepEnd, f_end: &[f64], out: &[f64]) {
         end.slope.clear();
         end.slope.extend_from_slice(f_end);
         ode.algebraic_slopes(&self.jac, &mut end.slope);
@@ -191,16 +191,16 @@ impl Rosenbrock {
     /// consistent with their constraints and evaluates f and the Jacobian there.
     pub fn start(
         &mut self,
-        ode: &mut impl Ode,
+        ode: &mut (impl Ode + ?Sized),
         t: f64,
         y: &[f64],
         h: f64,
         stats: &mut Stats,
-    ) -> Result<RosenbrockMemory, SolveError> {
+    ) -> Result<StepMemory, SolveError> {
         self.load_mass(ode);
         let mut y = y.to_vec();
         let empty = StepEnd { t, y: Vec::new(), slope: Vec::new(), outputs: Vec::new(), output_slopes: Vec::new() };
-        let mut mem = RosenbrockMemory {
+        let mut mem = StepMemory {
             start: empty.clone(),
             end: empty,
             f_end: vec![0.0; self.n],
@@ -230,8 +230,8 @@ impl Rosenbrock {
     /// whose interpolation at the returned time is the state on the limit).
     pub fn advance(
         &mut self,
-        ode: &mut impl Ode,
-        mem: &mut RosenbrockMemory,
+        ode: &mut (impl Ode + ?Sized),
+        mem: &mut StepMemory,
         t_end: f64,
         scale: &[f64],
         tol: &Tolerances,
@@ -317,8 +317,8 @@ impl Rosenbrock {
     /// on); `Ok(None)`: rejected by error control (the memory's `h` shrunk); `Err`: a stage failed.
     fn try_step(
         &mut self,
-        ode: &mut impl Ode,
-        mem: &mut RosenbrockMemory,
+        ode: &mut (impl Ode + ?Sized),
+        mem: &mut StepMemory,
         t: f64,
         h: f64,
         scale: &[f64],
@@ -414,7 +414,7 @@ impl Rosenbrock {
     }
 
     /// The time in the last step where the margin crosses zero (bisection on the dense output).
-    fn locate_limit(&mut self, ode: &mut impl Ode, mem: &RosenbrockMemory) -> f64 {
+    fn locate_limit(&mut self, ode: &mut (impl Ode + ?Sized), mem: &StepMemory) -> f64 {
         let (mut lo, mut hi) = (mem.start.t, mem.end.t);
         let mut y = vec![0.0; self.n];
         let mut o = vec![0.0; self.nout];
@@ -432,7 +432,7 @@ impl Rosenbrock {
 
 /// State and outputs at `t` in the memory's last step (cubic Hermite); exactly the end values at
 /// its end.
-pub fn interpolate(mem: &RosenbrockMemory, t: f64, y: &mut [f64], outputs: &mut [f64]) {
+pub fn interpolate(mem: &StepMemory, t: f64, y: &mut [f64], outputs: &mut [f64]) {
     let (a, b) = (&mem.start, &mem.end);
     let h = b.t - a.t;
     if t >= b.t || h <= 0.0 {
@@ -457,7 +457,7 @@ pub fn interpolate(mem: &RosenbrockMemory, t: f64, y: &mut [f64], outputs: &mut 
 
 /// The time derivative of the state's dense output at `t` (of [`interpolate`]); exactly the end
 /// slope at its end.
-pub fn interpolate_slope(mem: &RosenbrockMemory, t: f64, dy: &mut [f64]) {
+pub fn interpolate_slope(mem: &StepMemory, t: f64, dy: &mut [f64]) {
     let (a, b) = (&mem.start, &mem.end);
     let h = b.t - a.t;
     if t >= b.t || h <= 0.0 {
@@ -473,6 +473,60 @@ pub fn interpolate_slope(mem: &RosenbrockMemory, t: f64, dy: &mut [f64]) {
     let d11 = 3.0 * t2 - 2.0 * th;
     for i in 0..dy.len() {
         dy[i] = d00 * a.y[i] + d10 * a.slope[i] + d01 * b.y[i] + d11 * b.slope[i];
+    }
+}
+
+impl Stepper for Rosenbrock {
+    fn kind(&self) -> IntegratorKind {
+        IntegratorKind::Ros34pw2
+    }
+
+    fn keeps_memory(&self) -> bool {
+        true
+    }
+
+    fn integrate(
+        &mut self,
+        ode: &mut dyn Ode,
+        at: &mut Point,
+        memory: &mut Option<Box<StepMemory>>,
+        t_end: f64,
+        scale: &[f64],
+        tol: &Tolerances,
+        deadline: Option<std::time::Instant>,
+        stats: &mut Stats,
+    ) -> Result<(), AdvanceError<SolveError>> {
+        // Without a memory (a start, or a restart after the inputs changed): from `at`.
+        let mut mem = match memory.take() {
+            Some(m) => m,
+            None => Box::new(
+                self.start(ode, at.t, &at.y, at.h.max(1e-6), stats)
+                    .map_err(|error| AdvanceError::Rhs { error, time: at.t })?,
+            ),
+        };
+        let result = self.advance(ode, &mut mem, t_end, scale, tol, deadline);
+        let outcome = match result {
+            Ok(s) => {
+                stats.evaluations += s.evaluations;
+                stats.jacobians += s.jacobians;
+                stats.accepted += s.accepted;
+                stats.rejected += s.rejected;
+                at.t = t_end;
+                Ok(())
+            }
+            Err(AdvanceError::Limit { time, reason }) => {
+                at.t = time;
+                Err(AdvanceError::Limit { time, reason })
+            }
+            Err(e) => {
+                // The last accepted step's end is the last good state.
+                at.t = mem.end.t.min(t_end);
+                Err(e)
+            }
+        };
+        at.h = mem.h;
+        *memory = Some(mem);
+        outcome
     }
 }
 
