@@ -21,6 +21,6 @@ fn main() {
     println!(
         "{:.2} us per solve, lcp steps {} ({acc:.3})",
         t.elapsed().as_secs_f64() * 1e6 / n as f64,
-        film.last_lcp_steps
+        film.last_lcp_steps()
     );
 }

@@ -126,7 +126,7 @@ fn active_set_and_modal_paths_agree_when_nothing_cavitates() {
     let b = pad_bearing("reynolds", "laminar", 0.27);
     let mut film = PadFilm::new(&b, 0);
     let modal = film.solve(&loaded_state(), 733.0).unwrap();
-    assert_eq!(film.last_lcp_steps, 0);
+    assert_eq!(film.last_lcp_steps(), 0);
     let mut field_modal = Vec::new();
     film.pressure_field(&mut field_modal);
     // Same film, squeezed outward fast so that part of it cavitates, then back: results identical.

@@ -231,7 +231,11 @@ fn fillon_1992_peak_pad_temperatures() {
             let t = pad.thermal.unwrap();
             let bound = t.inlet + pad.flow.power_loss / (rho_c * pad.flow.outlet);
             println!("  pad {k}: T_max {:.2} °C, energy bound {bound:.2} °C", t.max);
-            assert!(t.max <= bound * (1.0 + 1e-9), "{rpm} rpm, pad {k}: T_max {} above the energy bound {bound}", t.max);
+            assert!(
+                t.max <= bound * (1.0 + 1e-9),
+                "{rpm} rpm, pad {k}: T_max {} above the energy bound {bound}",
+                t.max
+            );
         }
         if rpm <= 2000.0 {
             // Conduction neglected: hotter than the measurement, by 14.6 K at 1000 rpm and 6.4 K

@@ -223,8 +223,8 @@ pub fn run(a: &Args) -> Result<(), Failure> {
             }
             let every = (1.0 / (a.rerun_rate * a.output_interval)).round().max(1.0) as usize;
             let name = format!("{kind:?}").to_lowercase();
-            let s =
-                tiltpad::rerun::Streamer::for_simulation(&target, &sim, &[name.as_str()], every).map_err(Failure::Io)?;
+            let s = tiltpad::rerun::Streamer::for_simulation(&target, &sim, &[name.as_str()], every)
+                .map_err(Failure::Io)?;
             eprintln!("streaming to Rerun every {every} output row(s), clearance drawn x{}", s.magnification());
             Some(s)
         }

@@ -11,6 +11,7 @@ use std::path::PathBuf;
 use super::rotor::{RotorArgs, setup};
 use super::text::fixed;
 use super::{Failure, Format, print_warnings, svg_path};
+use nalgebra::Complex;
 use tiltpad::config::OperatingPoint;
 use tiltpad::dynamics::ModelKind;
 use tiltpad::dynamics::linear::harmonic_response;
@@ -19,7 +20,6 @@ use tiltpad::error::InputError;
 use tiltpad::geometry::rpm_to_rad_s;
 use tiltpad::model::BearingModel;
 use tiltpad::plausibility;
-use nalgebra::Complex;
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LinearModel {

@@ -44,7 +44,7 @@ use crate::error::{InputError, SolveError};
 use crate::geometry::Bearing;
 use crate::model::BearingModel;
 use bearing::BearingDynamics;
-use integrator::{AdvanceError, Ode, Point, StepMemory, Stats, Stepper};
+use integrator::{AdvanceError, Ode, Point, Stats, StepMemory, Stepper};
 pub use layout::Massless;
 use layout::{ANGLE, StateLayout};
 use rotor::{SavedAs, StateSize};
@@ -1443,11 +1443,12 @@ impl Simulation {
                 if let Err(error) = self.load_memory(&memory) {
                     return Err((stats, AdvanceError::Rhs { error, time }));
                 }
-                result.map(|()| {
-                    self.state.lookahead = Some(memory);
-                    stats
-                })
-                .map_err(|e| (stats, e))
+                result
+                    .map(|()| {
+                        self.state.lookahead = Some(memory);
+                        stats
+                    })
+                    .map_err(|e| (stats, e))
             }
             None => {
                 let y = std::mem::take(&mut self.y);

@@ -62,56 +62,64 @@ impl PadFilm {
     /// Modal amplitude of a unit mirror-symmetric point source at half-pad row j (1..=m) in mode k.
     #[inline]
     fn point_source(&self, k: usize, j: usize) -> f64 {
-        let nz = 2 * self.m;
-        let pair = if j == self.m { 1.0 } else { 2.0 };
-        2.0 / nz as f64 * pair * self.sines[k * self.m + j - 1]
+        let nz = 2 * self.grid.m;
+        let pair = if j == self.grid.m { 1.0 } else { 2.0 };
+        2.0 / nz as f64 * pair * self.grid.sines[k * self.grid.m + j - 1]
     }
 
     /// Value at node r of a modal field.
     #[inline]
     fn value_at(&self, modes: &[f64], r: usize) -> f64 {
-        let m = self.m;
-        modal::value_at(m, modes, &self.sines, r / m, r % m)
+        let m = self.grid.m;
+        modal::value_at(m, modes, &self.grid.sines, r / m, r % m)
     }
 
     /// Build G E and the LU factors of S for the current cavitated set.
     fn factor_capacitance(&mut self) -> bool {
-        let (n, m) = (self.n, self.m);
-        let nc = self.cap.nodes.len();
+        let (n, m) = (self.grid.n, self.grid.m);
+        let nc = self.last.cap.nodes.len();
         for c in 0..nc {
-            let r = self.cap.nodes[c];
+            let r = self.last.cap.nodes[c];
             let (i, j) = (r / m, r % m + 1);
             for k in 0..m {
-                self.cap.weights[k] = self.point_source(k, j);
+                self.last.cap.weights[k] = self.point_source(k, j);
             }
-            let out = &mut self.cap.green[c * m * n..(c + 1) * m * n];
-            modal::solve_point(m, &self.a_face, self.inv_dt2, &self.inv_d, i, &self.cap.weights, out);
+            let out = &mut self.last.cap.green[c * m * n..(c + 1) * m * n];
+            modal::solve_point(
+                m,
+                &self.last.a_face,
+                self.grid.inv_dt2,
+                &self.last.inv_d,
+                i,
+                &self.last.cap.weights,
+                out,
+            );
         }
         // S[a][c] = value of source c's field at node a.
         for a in 0..nc {
-            let ra = self.cap.nodes[a];
+            let ra = self.last.cap.nodes[a];
             for c in 0..nc {
-                let g = &self.cap.green[c * m * n..(c + 1) * m * n];
+                let g = &self.last.cap.green[c * m * n..(c + 1) * m * n];
                 let v = self.value_at(g, ra);
-                self.cap.lu[a * MAX_NODES + c] = v;
+                self.last.cap.lu[a * MAX_NODES + c] = v;
             }
         }
-        lu_factor(&mut self.cap.lu, &mut self.cap.perm, nc, MAX_NODES)
+        lu_factor(&mut self.last.cap.lu, &mut self.last.cap.perm, nc, MAX_NODES)
     }
 
     /// Constrained modal amplitudes `out = free + Σ λ_c G e_c` with λ such that `out` equals
     /// `bound` at the cavitated nodes; returns λ in `cap.rhs`.
     fn capacitance_correct(&mut self, free: &[f64], out: &mut [f64], bound: f64) {
-        let (n, m) = (self.n, self.m);
-        let nc = self.cap.nodes.len();
+        let (n, m) = (self.grid.n, self.grid.m);
+        let nc = self.last.cap.nodes.len();
         for a in 0..nc {
-            self.cap.rhs[a] = bound - self.value_at(free, self.cap.nodes[a]);
+            self.last.cap.rhs[a] = bound - self.value_at(free, self.last.cap.nodes[a]);
         }
-        lu_solve(&self.cap.lu, &self.cap.perm, nc, MAX_NODES, &mut self.cap.rhs);
+        lu_solve(&self.last.cap.lu, &self.last.cap.perm, nc, MAX_NODES, &mut self.last.cap.rhs);
         out.copy_from_slice(free);
         for c in 0..nc {
-            let l = self.cap.rhs[c];
-            let g = &self.cap.green[c * m * n..(c + 1) * m * n];
+            let l = self.last.cap.rhs[c];
+            let g = &self.last.cap.green[c * m * n..(c + 1) * m * n];
             for (o, gv) in out.iter_mut().zip(g) {
                 *o += l * gv;
             }
@@ -122,49 +130,49 @@ impl PadFilm {
     /// On entry `modes`/`field` hold the full-film solution; on success they hold the constrained
     /// one, `p ≥ −flooded_margin` (the cavitation pressure; 0 but for flooded pads).
     pub(super) fn solve_capacitance(&mut self) -> Outcome {
-        let (n, m) = (self.n, self.m);
-        let bound = -self.flooded_margin;
-        self.cap.free_modes.copy_from_slice(&self.modes);
-        self.cap.free_field.copy_from_slice(&self.field);
-        let b_scale = self.rhs.iter().fold(0.0f64, |a, &b| a.max(b.abs())).max(f64::MIN_POSITIVE);
+        let (n, m) = (self.grid.n, self.grid.m);
+        let bound = -self.properties.flooded_margin;
+        self.last.cap.free_modes.copy_from_slice(&self.last.modes);
+        self.last.cap.free_field.copy_from_slice(&self.last.field);
+        let b_scale = self.last.rhs.iter().fold(0.0f64, |a, &b| a.max(b.abs())).max(f64::MIN_POSITIVE);
         for step in 0..100 {
-            self.cap.nodes.clear();
-            for (r, &c) in self.cavitated.iter().enumerate() {
+            self.last.cap.nodes.clear();
+            for (r, &c) in self.last.cavitated.iter().enumerate() {
                 if c {
-                    if self.cap.nodes.len() == MAX_NODES {
+                    if self.last.cap.nodes.len() == MAX_NODES {
                         return Outcome::TooLarge;
                     }
-                    self.cap.nodes.push(r);
+                    self.last.cap.nodes.push(r);
                 }
             }
             if !self.factor_capacitance() {
                 return Outcome::TooLarge;
             }
-            let free = std::mem::take(&mut self.cap.free_modes);
-            let mut modes = std::mem::take(&mut self.modes);
+            let free = std::mem::take(&mut self.last.cap.free_modes);
+            let mut modes = std::mem::take(&mut self.last.modes);
             self.capacitance_correct(&free, &mut modes, bound);
-            self.cap.free_modes = free;
-            modal::to_field(m, &modes, &self.sines, &mut self.field);
-            self.modes = modes;
+            self.last.cap.free_modes = free;
+            modal::to_field(m, &modes, &self.grid.sines, &mut self.last.field);
+            self.last.modes = modes;
             // λ_c are the multipliers (A p − b) at the cavitated nodes, in units of the point
             // source: scale them like b for the sign test.
-            let p_scale = self.field.iter().fold(0.0f64, |a, &v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+            let p_scale = self.last.field.iter().fold(0.0f64, |a, &v| a.max(v.abs())).max(f64::MIN_POSITIVE);
             let (tol_p, tol_w) = (1e-11 * p_scale, 1e-11 * b_scale);
             let mut changed = false;
-            for (c, &r) in self.cap.nodes.iter().enumerate() {
-                if self.cap.rhs[c] < -tol_w {
-                    self.cavitated[r] = false;
+            for (c, &r) in self.last.cap.nodes.iter().enumerate() {
+                if self.last.cap.rhs[c] < -tol_w {
+                    self.last.cavitated[r] = false;
                     changed = true;
                 }
             }
             for r in 0..n * m {
-                if !self.cavitated[r] && self.field[r] < bound - tol_p {
-                    self.cavitated[r] = true;
+                if !self.last.cavitated[r] && self.last.field[r] < bound - tol_p {
+                    self.last.cavitated[r] = true;
                     changed = true;
                 }
             }
             if !changed {
-                for (p, &c) in self.field.iter_mut().zip(&self.cavitated) {
+                for (p, &c) in self.last.field.iter_mut().zip(&self.last.cavitated) {
                     if c || *p < bound {
                         *p = bound;
                     }
@@ -178,10 +186,10 @@ impl PadFilm {
     /// Apply the cavitation constraint to a perturbation's modal amplitudes in place (p′_C = 0:
     /// the cavitation pressure does not move).
     pub(super) fn constrain_perturbation(&mut self, modes: &mut [f64]) {
-        let mut free = std::mem::take(&mut self.cap.pert_free);
+        let mut free = std::mem::take(&mut self.last.cap.pert_free);
         free.copy_from_slice(modes);
         self.capacitance_correct(&free, modes, 0.0);
-        self.cap.pert_free = free;
+        self.last.cap.pert_free = free;
     }
 }
 

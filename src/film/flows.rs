@@ -91,13 +91,13 @@ impl PadFilm {
     /// conductance, Couette factor and viscosity applied once: the time domain reads this at
     /// every step end of every pad.
     fn flows_of_solve(&self, mut cells: Option<&mut CellFlows>) -> PadFlow {
-        let (n, m) = (self.n, self.m);
-        let omega = self.omega;
-        let dth = self.dtheta;
-        let dz = self.dz;
-        let flow_scale = self.cp * self.radius * self.radius / 12.0;
+        let (n, m) = (self.grid.n, self.grid.m);
+        let omega = self.last.omega;
+        let dth = self.grid.dtheta;
+        let dz = self.grid.dz;
+        let flow_scale = self.grid.cp * self.grid.radius * self.grid.radius / 12.0;
         // μ R⁴ / Cp: power per unit of ∫∫ Ω² μ̄ / h̄ dθ dz̄.
-        let power_scale = self.force_scale * self.cp;
+        let power_scale = self.grid.force_scale * self.grid.cp;
         if let Some(c) = cells.as_deref_mut() {
             c.face_flow.clear();
             c.face_flow.resize(n + 1, 0.0);
@@ -106,8 +106,8 @@ impl PadFilm {
             c.power.clear();
             c.power.resize(n, 0.0);
         }
-        let field = &self.field;
-        let cavitated = &self.cavitated;
+        let field = &self.last.field;
+        let cavitated = &self.last.cavitated;
         // Row weights: the interior rows 2 Δz̄ (both halves), the mid-plane row Δz̄; the edge
         // strips (row 0) Δz̄ for both half strips.
         let weight = |j: usize| -> f64 { if j < m { 2.0 * dz } else { dz } };
@@ -131,10 +131,10 @@ impl PadFilm {
         let mut squeeze_total = 0.0;
         let total_weight = dz + (m - 1) as f64 * 2.0 * dz + dz;
         for f in 0..=n {
-            let h = self.h_face[f];
-            let a = self.a_face[f];
-            let mu = self.visc_face[f];
-            let cf = self.flow.couette_factor(h * self.cp, omega / mu, self.gamma);
+            let h = self.last.h_face[f];
+            let a = self.last.a_face[f];
+            let mu = self.properties.visc_face[f];
+            let cf = self.grid.flow.couette_factor(h * self.grid.cp, omega / mu, self.last.gamma);
             let couette = mu * cf * omega * omega / h;
             let capacity = 6.0 * omega * h;
             let (mut q, mut fill_sum, mut grad_sum, mut grad2_sum) = (0.0, 0.0, 0.0, 0.0);
@@ -191,7 +191,7 @@ impl PadFilm {
             // side leakage.
             if f > 0 {
                 let i = f - 1;
-                let c = self.c_node[i];
+                let c = self.last.c_node[i];
                 let row = &field[i * m..(i + 1) * m];
                 let mut axial = 0.0;
                 let mut below = 0.0;
@@ -207,12 +207,15 @@ impl PadFilm {
                 let end = 2.0 * c * row[0] / dz * dth;
                 // The edge strips' Couette decrease leaves at the sides (where they are not
                 // streamers).
-                let strip =
-                    if cavitated[i * m] { 0.0 } else { dz * 6.0 * omega * (self.h_face[i] - self.h_face[i + 1]) };
+                let strip = if cavitated[i * m] {
+                    0.0
+                } else {
+                    dz * 6.0 * omega * (self.last.h_face[i] - self.last.h_face[i + 1])
+                };
                 let side = flow_scale * (end + strip);
                 side_total += side;
                 // Squeeze: 12 ∂t h̄ over the interior rows (the rhs holds −6Ω ∂θh̄ − 12 ∂t h̄).
-                let hdot12 = -self.rhs[i] - 6.0 * omega * (self.h_face[i + 1] - self.h_face[i]) / dth;
+                let hdot12 = -self.last.rhs[i] - 6.0 * omega * (self.last.h_face[i + 1] - self.last.h_face[i]) / dth;
                 squeeze_total -= flow_scale * hdot12 * dth * (2 * m - 1) as f64 * dz;
                 poiseuille_power += dth * axial;
                 if let Some(cl) = cells.as_deref_mut() {

@@ -39,52 +39,58 @@ impl PadFilm {
     /// [`damping_columns`](Self::damping_columns) for the shifted rates; returns the new loads,
     /// or `None` (nothing changed) when the set would change and a solve is needed.
     pub fn shift_rates(&mut self, delta: [f64; 2]) -> Option<PadLoads> {
-        if !self.solved || self.path == Path::Clipped {
+        if !self.last.solved || self.last.path == Path::Clipped {
             return None;
         }
-        for (d, sq) in delta.iter().zip(&self.squeeze) {
+        for (d, sq) in delta.iter().zip(&self.last.squeeze) {
             if *d != 0.0 && !sq.valid {
                 return None;
             }
         }
-        let (n, m) = (self.n, self.m);
+        let (n, m) = (self.grid.n, self.grid.m);
         let [d0, d1] = delta;
-        let (q0, q1) = (&self.squeeze[0], &self.squeeze[1]);
+        let (q0, q1) = (&self.last.squeeze[0], &self.last.squeeze[1]);
         // Candidate field (one pass), its extremes for the tolerances, and the lowest pressure of
         // a free node: this runs once per massless pad and evaluation.
         let nm = n * m;
-        let (field, cavitated) = (&self.field[..nm], &self.cavitated[..nm]);
-        let out = &mut self.work_field[..nm];
+        let (field, cavitated) = (&self.last.field[..nm], &self.last.cavitated[..nm]);
+        let out = &mut self.scratch.work_field[..nm];
         let second = (d1 != 0.0).then(|| (&q1.field[..nm], d1));
         let (p_hi, p_lo, free_lo) = shifted_field(field, (&q0.field[..nm], d0), second, cavitated, out);
         let p_scale = p_hi.max(-p_lo);
-        for (i, b) in self.work_col.iter_mut().enumerate() {
-            *b = self.rhs[i] + d0 * q0.rhs[i] + d1 * q1.rhs[i];
+        for (i, b) in self.scratch.work_col.iter_mut().enumerate() {
+            *b = self.last.rhs[i] + d0 * q0.rhs[i] + d1 * q1.rhs[i];
         }
-        if self.cavitation == Cavitation::Reynolds {
-            let b_scale = self.work_col.iter().fold(0.0f64, |a, &v| a.max(v.abs())).max(f64::MIN_POSITIVE);
+        if self.grid.cavitation == Cavitation::Reynolds {
+            let b_scale = self.scratch.work_col.iter().fold(0.0f64, |a, &v| a.max(v.abs())).max(f64::MIN_POSITIVE);
             let (tol_p, tol_w) = (1e-11 * p_scale.max(f64::MIN_POSITIVE), 1e-11 * b_scale);
-            if free_lo < -self.flooded_margin - tol_p {
+            if free_lo < -self.properties.flooded_margin - tol_p {
                 return None;
             }
-            let st =
-                Stencil { a_face: &self.a_face, c_node: &self.c_node, inv_dt2: self.inv_dt2, inv_dz2: self.inv_dz2 };
+            let st = Stencil {
+                a_face: &self.last.a_face,
+                c_node: &self.last.c_node,
+                inv_dt2: self.grid.inv_dt2,
+                inv_dz2: self.grid.inv_dz2,
+            };
             for r in 0..nm {
-                if self.cavitated[r] && st.at(n, m, &self.work_field, r) - self.work_col[r / m] < -tol_w {
+                if self.last.cavitated[r]
+                    && st.at(n, m, &self.scratch.work_field, r) - self.scratch.work_col[r / m] < -tol_w
+                {
                     return None;
                 }
             }
         }
         // Accept: the film is that of the shifted rates.
-        std::mem::swap(&mut self.field, &mut self.work_field);
-        std::mem::swap(&mut self.rhs, &mut self.work_col);
-        let mut loads = self.last_loads;
-        for (d, sq) in delta.iter().zip(&self.squeeze) {
+        std::mem::swap(&mut self.last.field, &mut self.scratch.work_field);
+        std::mem::swap(&mut self.last.rhs, &mut self.scratch.work_col);
+        let mut loads = self.last.last_loads;
+        for (d, sq) in delta.iter().zip(&self.last.squeeze) {
             if *d == 0.0 {
                 continue;
             }
-            if self.path != Path::ActiveSet {
-                for (a, q) in self.modes.iter_mut().zip(&sq.modes) {
+            if self.last.path != Path::ActiveSet {
+                for (a, q) in self.last.modes.iter_mut().zip(&sq.modes) {
                     *a += d * q;
                 }
             }
@@ -94,16 +100,16 @@ impl PadFilm {
             loads.radial += d * sq.loads[3];
         }
         // Round-off below the cavitation pressure (as `solve` leaves the field).
-        let clip = self.cavitation != Cavitation::None;
-        let bound = -self.flooded_margin;
-        let (v_max, v_min) = clip_field(&mut self.field[..nm], clip, bound);
+        let clip = self.grid.cavitation != Cavitation::None;
+        let bound = -self.properties.flooded_margin;
+        let (v_max, v_min) = clip_field(&mut self.last.field[..nm], clip, bound);
         let (p_max, above, nonzero) = (v_max.max(0.0), v_max > bound, v_max > 0.0 || v_min < 0.0);
-        loads.max_pressure = p_max * self.pressure_scale;
-        loads.loaded = match self.path {
+        loads.max_pressure = p_max * self.grid.pressure_scale;
+        loads.loaded = match self.last.path {
             Path::Modal => nonzero,
             _ => above,
         };
-        self.last_loads = loads;
+        self.last.last_loads = loads;
         Some(loads)
     }
 
@@ -139,7 +145,7 @@ impl PadFilm {
     /// them). For the pad's own DOFs (2, 3) the squeeze responses are kept for
     /// [`shift_rates`](Self::shift_rates).
     pub fn damping_columns(&mut self, dofs: &[usize], out: &mut [Vector4<f64>]) {
-        assert!(self.solved, "PadFilm perturbation requested without a successful solve");
+        assert!(self.last.solved, "PadFilm perturbation requested without a successful solve");
         for (o, &d) in out.iter_mut().zip(dofs) {
             *o = self.column(false, d);
             if d >= 2 {
@@ -150,22 +156,22 @@ impl PadFilm {
 
     /// Keep the perturbation just solved (a unit rate of pad DOF `2 + slot`) as a squeeze response.
     fn keep_squeeze(&mut self, slot: usize, column: &Vector4<f64>) {
-        let m = self.m;
+        let m = self.grid.m;
         let dof = slot + 2;
-        let sq = &mut self.squeeze[slot];
-        match self.path {
+        let sq = &mut self.last.squeeze[slot];
+        match self.last.path {
             Path::Modal | Path::Capacitance => {
-                sq.modes.copy_from_slice(&self.work_modes);
-                modal::to_field(m, &self.work_modes, &self.sines, &mut sq.field);
+                sq.modes.copy_from_slice(&self.scratch.work_modes);
+                modal::to_field(m, &self.scratch.work_modes, &self.grid.sines, &mut sq.field);
             }
-            Path::ActiveSet => sq.field.copy_from_slice(&self.work_field),
+            Path::ActiveSet => sq.field.copy_from_slice(&self.scratch.work_field),
             Path::Clipped => {
                 sq.valid = false;
                 return;
             }
         }
         for (i, b) in sq.rhs.iter_mut().enumerate() {
-            *b = -12.0 * self.node.dh(i, dof, self.cp, self.rpiv);
+            *b = -12.0 * self.grid.node.dh(i, dof, self.grid.cp, self.grid.rpiv);
         }
         sq.loads = -column;
         sq.valid = true;
@@ -173,21 +179,21 @@ impl PadFilm {
 
     /// The perturbations need a solved state (the conductance derivatives come with it).
     fn prepare_perturbation(&mut self) {
-        assert!(self.solved, "PadFilm perturbation requested without a successful solve");
+        assert!(self.last.solved, "PadFilm perturbation requested without a successful solve");
     }
 
     /// One column of K (displacement) or B (velocity): −(δFx, δFy, δM, δFr) per unit δq_b.
     fn column(&mut self, displacement: bool, dof: usize) -> Vector4<f64> {
-        let n = self.n;
+        let n = self.grid.n;
         for i in 0..n {
-            self.work_col[i] = if displacement {
+            self.scratch.work_col[i] = if displacement {
                 // Change of the Couette term 6Ω ∂h̄/∂θ.
-                let d1 = self.face.dh(i + 1, dof, self.cp, self.rpiv);
-                let d0 = self.face.dh(i, dof, self.cp, self.rpiv);
-                -6.0 * self.omega * (d1 - d0) / self.dtheta
+                let d1 = self.grid.face.dh(i + 1, dof, self.grid.cp, self.grid.rpiv);
+                let d0 = self.grid.face.dh(i, dof, self.grid.cp, self.grid.rpiv);
+                -6.0 * self.last.omega * (d1 - d0) / self.grid.dtheta
             } else {
                 // Squeeze term 12 ∂h̄/∂t.
-                -12.0 * self.node.dh(i, dof, self.cp, self.rpiv)
+                -12.0 * self.grid.node.dh(i, dof, self.grid.cp, self.grid.rpiv)
             };
         }
         let l = self.perturbation(displacement, dof);
@@ -197,97 +203,105 @@ impl PadFilm {
     /// Load perturbation for the uniform right-hand side in `work_col`, plus (for a displacement)
     /// the operator change for DOF `dof` applied to the static field.
     fn perturbation(&mut self, displacement: bool, dof: usize) -> PadLoads {
-        let (n, m) = (self.n, self.m);
-        let (cp, rpiv) = (self.cp, self.rpiv);
-        match self.path {
+        let (n, m) = (self.grid.n, self.grid.m);
+        let (cp, rpiv) = (self.grid.cp, self.grid.rpiv);
+        match self.last.path {
             Path::Modal | Path::Clipped | Path::Capacitance => {
                 // Right-hand side of every mode at every node: the uniform load, minus (for a
                 // displacement) the operator change applied to the static modal amplitudes.
-                let rhs = &mut self.work_pert;
+                let rhs = &mut self.scratch.work_pert;
                 for i in 0..n {
-                    let w = self.work_col[i];
+                    let w = self.scratch.work_col[i];
                     let row = &mut rhs[i * m..(i + 1) * m];
-                    for (r, b) in row.iter_mut().zip(&self.beta) {
+                    for (r, b) in row.iter_mut().zip(&self.grid.beta) {
                         *r = b * w;
                     }
                     if displacement {
-                        let al = self.da_face[i] * self.face.dh(i, dof, cp, rpiv) * self.inv_dt2;
-                        let ar = self.da_face[i + 1] * self.face.dh(i + 1, dof, cp, rpiv) * self.inv_dt2;
-                        let cz = self.dc_node[i] * self.node.dh(i, dof, cp, rpiv);
-                        let p = &self.modes[i * m..(i + 1) * m];
+                        let al = self.scratch.da_face[i] * self.grid.face.dh(i, dof, cp, rpiv) * self.grid.inv_dt2;
+                        let ar =
+                            self.scratch.da_face[i + 1] * self.grid.face.dh(i + 1, dof, cp, rpiv) * self.grid.inv_dt2;
+                        let cz = self.scratch.dc_node[i] * self.grid.node.dh(i, dof, cp, rpiv);
+                        let p = &self.last.modes[i * m..(i + 1) * m];
                         for k in 0..m {
-                            let pw = if i > 0 { self.modes[(i - 1) * m + k] } else { 0.0 };
-                            let pe = if i + 1 < n { self.modes[(i + 1) * m + k] } else { 0.0 };
-                            row[k] -= (al + ar + cz * self.eig[k]) * p[k] - al * pw - ar * pe;
+                            let pw = if i > 0 { self.last.modes[(i - 1) * m + k] } else { 0.0 };
+                            let pe = if i + 1 < n { self.last.modes[(i + 1) * m + k] } else { 0.0 };
+                            row[k] -= (al + ar + cz * self.grid.eig[k]) * p[k] - al * pw - ar * pe;
                         }
                     }
                 }
-                modal::solve(m, &self.a_face, self.inv_dt2, &self.inv_d, &self.work_pert, &mut self.work_modes);
-                if self.path == Path::Capacitance {
-                    let mut wm = std::mem::take(&mut self.work_modes);
+                modal::solve(
+                    m,
+                    &self.last.a_face,
+                    self.grid.inv_dt2,
+                    &self.last.inv_d,
+                    &self.scratch.work_pert,
+                    &mut self.scratch.work_modes,
+                );
+                if self.last.path == Path::Capacitance {
+                    let mut wm = std::mem::take(&mut self.scratch.work_modes);
                     self.constrain_perturbation(&mut wm);
-                    self.work_modes = wm;
+                    self.scratch.work_modes = wm;
                 }
-                if self.path != Path::Clipped {
-                    let mut col = std::mem::take(&mut self.work_col);
-                    modal::axial_integral(m, &self.work_modes, &self.zeta, &mut col);
+                if self.last.path != Path::Clipped {
+                    let mut col = std::mem::take(&mut self.scratch.work_col);
+                    modal::axial_integral(m, &self.scratch.work_modes, &self.grid.zeta, &mut col);
                     let l = self.functionals(&col);
-                    self.work_col = col;
+                    self.scratch.work_col = col;
                     l
                 } else {
-                    modal::to_field(m, &self.work_modes, &self.sines, &mut self.work_field);
-                    for (p, &c) in self.work_field.iter_mut().zip(&self.cavitated) {
+                    modal::to_field(m, &self.scratch.work_modes, &self.grid.sines, &mut self.scratch.work_field);
+                    for (p, &c) in self.scratch.work_field.iter_mut().zip(&self.last.cavitated) {
                         if c {
                             *p = 0.0;
                         }
                     }
-                    let mut col = std::mem::take(&mut self.work_col);
-                    axial_integral_field(n, m, self.dz, &self.work_field, &mut col);
+                    let mut col = std::mem::take(&mut self.scratch.work_col);
+                    axial_integral_field(n, m, self.grid.dz, &self.scratch.work_field, &mut col);
                     let l = self.functionals(&col);
-                    self.work_col = col;
+                    self.scratch.work_col = col;
                     l
                 }
             }
             Path::ActiveSet => {
-                let rhs = &mut self.work_field;
+                let rhs = &mut self.scratch.work_field;
                 if displacement {
                     for f in 0..=n {
-                        self.a_pert[f] = self.da_face[f] * self.face.dh(f, dof, cp, rpiv);
+                        self.scratch.a_pert[f] = self.scratch.da_face[f] * self.grid.face.dh(f, dof, cp, rpiv);
                     }
                     for i in 0..n {
-                        self.c_pert[i] = self.dc_node[i] * self.node.dh(i, dof, cp, rpiv);
+                        self.scratch.c_pert[i] = self.scratch.dc_node[i] * self.grid.node.dh(i, dof, cp, rpiv);
                     }
                     let st = Stencil {
-                        a_face: &self.a_pert,
-                        c_node: &self.c_pert,
-                        inv_dt2: self.inv_dt2,
-                        inv_dz2: self.inv_dz2,
+                        a_face: &self.scratch.a_pert,
+                        c_node: &self.scratch.c_pert,
+                        inv_dt2: self.grid.inv_dt2,
+                        inv_dz2: self.grid.inv_dz2,
                     };
-                    st.apply(n, m, &self.field, rhs);
+                    st.apply(n, m, &self.last.field, rhs);
                 } else {
                     rhs.fill(0.0);
                 }
-                if self.dense_free_set {
+                if self.last.dense_free_set {
                     for r in 0..n * m {
-                        rhs[r] = if self.cavitated[r] { 0.0 } else { self.work_col[r / m] - rhs[r] };
+                        rhs[r] = if self.last.cavitated[r] { 0.0 } else { self.scratch.work_col[r / m] - rhs[r] };
                     }
-                    self.free.solve_perturbation(&self.cavitated, rhs);
+                    self.last.free.solve_perturbation(&self.last.cavitated, rhs);
                 } else {
                     // Right-hand side on the free nodes, scaled like the factorised rows.
                     for r in 0..n * m {
                         let j = r % m + 1;
-                        rhs[r] = if self.cavitated[r] {
+                        rhs[r] = if self.last.cavitated[r] {
                             0.0
                         } else {
-                            lcp::row_weight(j, m) * (self.work_col[r / m] - rhs[r])
+                            lcp::row_weight(j, m) * (self.scratch.work_col[r / m] - rhs[r])
                         };
                     }
-                    self.chol.solve(rhs);
+                    self.last.chol.solve(rhs);
                 }
-                let mut col = std::mem::take(&mut self.work_col);
-                axial_integral_field(n, m, self.dz, &self.work_field, &mut col);
+                let mut col = std::mem::take(&mut self.scratch.work_col);
+                axial_integral_field(n, m, self.grid.dz, &self.scratch.work_field, &mut col);
                 let l = self.functionals(&col);
-                self.work_col = col;
+                self.scratch.work_col = col;
                 l
             }
         }

@@ -15,11 +15,11 @@ pub(crate) struct PadKinematics {
 impl PadFilm {
     /// Film-thickness coefficients h̄(φ) = c0 − a cos φ − b sin φ of a state.
     fn film_shape(&self, s: &FilmState) -> (f64, f64, f64) {
-        let (sp, cpv) = self.pivot_sin_cos;
+        let (sp, cpv) = self.grid.pivot_sin_cos;
         let e_r = s.x * cpv + s.y * sp;
         let e_t = -s.x * sp + s.y * cpv;
-        let a = self.pad.preload + (e_r - s.pivot) / self.cp;
-        let b = (e_t + self.rpiv * s.tilt) / self.cp;
+        let a = self.grid.pad.preload + (e_r - s.pivot) / self.grid.cp;
+        let b = (e_t + self.grid.rpiv * s.tilt) / self.grid.cp;
         (1.0, a, b)
     }
 
@@ -30,18 +30,23 @@ impl PadFilm {
     /// (a, b) through the operator and on (s₁, s₂) through the load alone, linearly up to the
     /// cavitated set (the tabulated model rests on this).
     pub(crate) fn pad_kinematics(&self, s: &FilmState) -> PadKinematics {
-        let (sp, cpv) = self.pivot_sin_cos;
+        let (sp, cpv) = self.grid.pivot_sin_cos;
         let (_, a, b) = self.film_shape(s);
         let v_r = s.vx * cpv + s.vy * sp;
         let v_t = -s.vx * sp + s.vy * cpv;
-        PadKinematics { a, b, a_dot: (v_r - s.pivot_rate) / self.cp, b_dot: (v_t + self.rpiv * s.tilt_rate) / self.cp }
+        PadKinematics {
+            a,
+            b,
+            a_dot: (v_r - s.pivot_rate) / self.grid.cp,
+            b_dot: (v_t + self.grid.rpiv * s.tilt_rate) / self.grid.cp,
+        }
     }
 
     /// A state (journal only, pad at zero tilt and deflection) with the given pad-frame kinematics.
     pub(crate) fn state_of_kinematics(&self, k: &PadKinematics) -> FilmState {
-        let (sp, cpv) = self.pivot_sin_cos;
-        let (e_r, e_t) = ((k.a - self.pad.preload) * self.cp, k.b * self.cp);
-        let (v_r, v_t) = (k.a_dot * self.cp, k.b_dot * self.cp);
+        let (sp, cpv) = self.grid.pivot_sin_cos;
+        let (e_r, e_t) = ((k.a - self.grid.pad.preload) * self.grid.cp, k.b * self.grid.cp);
+        let (v_r, v_t) = (k.a_dot * self.grid.cp, k.b_dot * self.grid.cp);
         FilmState {
             x: e_r * cpv - e_t * sp,
             y: e_r * sp + e_t * cpv,
@@ -54,14 +59,14 @@ impl PadFilm {
     /// κ = sin(Δθ/2) / (Δθ/2): the Couette term's face difference of cos φ and sin φ over the node
     /// value of their derivative.
     pub(crate) fn couette_sinc(&self) -> f64 {
-        let h = 0.5 * self.dtheta;
+        let h = 0.5 * self.grid.dtheta;
         h.sin() / h
     }
 
     /// Minimum film thickness [m] over the pad for a state, without solving anything.
     pub fn min_film(&self, s: &FilmState) -> f64 {
         let (c0, a, b) = self.film_shape(s);
-        let (pl, pt) = (self.pad.phi_leading(), self.pad.phi_trailing());
+        let (pl, pt) = (self.grid.pad.phi_leading(), self.grid.pad.phi_trailing());
         let h = |phi: f64| c0 - a * phi.cos() - b * phi.sin();
         let mut hmin = h(pl).min(h(pt));
         let star = b.atan2(a);
@@ -70,6 +75,6 @@ impl PadFilm {
                 hmin = hmin.min(c0 - a.hypot(b));
             }
         }
-        hmin * self.cp
+        hmin * self.grid.cp
     }
 }

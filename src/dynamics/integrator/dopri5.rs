@@ -9,7 +9,7 @@
 //! is accepted, so the last valid state survives a failure. Deterministic: the same inputs give
 //! bit-identical results.
 
-use super::{AdvanceError, IntegratorKind, Ode, Point, StepMemory, Stats, Stepper, Tolerances};
+use super::{AdvanceError, IntegratorKind, Ode, Point, Stats, StepMemory, Stepper, Tolerances};
 use crate::error::SolveError;
 
 // Dormand–Prince coefficients.

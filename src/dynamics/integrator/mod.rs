@@ -286,8 +286,15 @@ mod every_method {
     fn every_method_reaches_its_tolerance_and_converges_as_it_tightens() {
         let t_end = 3.0;
         for kind in IntegratorKind::ALL {
-            let errors: Vec<f64> = [1e-5, 1e-7, 1e-9].iter().map(|&rtol| error(&run(kind, rtol, &[t_end]).0, t_end)).collect();
-            println!("{}: errors at rtol 1e-5, 1e-7, 1e-9: {:.2e} {:.2e} {:.2e}", kind.name(), errors[0], errors[1], errors[2]);
+            let errors: Vec<f64> =
+                [1e-5, 1e-7, 1e-9].iter().map(|&rtol| error(&run(kind, rtol, &[t_end]).0, t_end)).collect();
+            println!(
+                "{}: errors at rtol 1e-5, 1e-7, 1e-9: {:.2e} {:.2e} {:.2e}",
+                kind.name(),
+                errors[0],
+                errors[1],
+                errors[2]
+            );
             // Global error within 10 × the tolerance over ~3.3 periods of the oscillator
             // (observed: ros34pw2 2.6e-5 / 2.7e-7 / 2.7e-9, dopri5 5.4e-6 / 6.9e-8 / 7.5e-10)...
             for (e, rtol) in errors.iter().zip([1e-5, 1e-7, 1e-9]) {

@@ -31,7 +31,7 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use super::{Point, Stepper, IntegratorKind, AdvanceError, Ode, Stats, Tolerances};
+use super::{AdvanceError, IntegratorKind, Ode, Point, Stats, Stepper, Tolerances};
 use crate::error::SolveError;
 
 const GAMMA: f64 = 0.435_866_521_508_459;
