@@ -31,3 +31,4 @@ python -m pip install --quiet --disable-pip-version-check --no-build-isolation "
 cd "$repo"
 python -c "import tiltpad, sys; print('tiltpad', tiltpad.__version__, 'from', tiltpad.__file__, file=sys.stderr)"
 pytest -q -p no:cacheprovider python/tests
+python tests/python/someya_full_film.py --check  # the full-film Byy references of tests/unloaded_pads.rs (its coarse grid, ~10 s)

@@ -42,12 +42,14 @@ fn synchronous(b: &Bearing, s: f64) -> ([f64; 3], f64, Vec<bool>) {
 
 #[test]
 fn flooded_pads_damp_as_full_films_on_someyas_load_on_pad_bearing() {
-    // (S, ε, Kxx, Bxx, Byy) from the databook, and Byy of an independent solver that keeps the
-    // side pads' full-film perturbation.
+    // (S, ε, Kxx, Bxx, Byy) from the databook, and the converged Byy of an independent solver that
+    // keeps the side pads' full-film perturbation: tests/python/someya_full_film.py (numpy/scipy
+    // finite differences on three grids, Richardson extrapolation; `python
+    // tests/python/someya_full_film.py` prints them, its `--check` in python/ci.sh holds them).
     let rows = [
-        (0.795, 0.3, 2.25, 5.39, 4.99, 5.25),
-        (0.316, 0.5, 3.45, 4.67, 1.98, 2.09),
-        (0.0987, 0.7, 5.83, 4.55, 0.619, 0.652),
+        (0.795, 0.3, 2.25, 5.39, 4.99, 5.255),
+        (0.316, 0.5, 3.45, 4.67, 1.98, 2.089),
+        (0.0987, 0.7, 5.83, 4.55, 0.619, 0.6524),
     ];
     let b = lop(0.0);
     for (s, eps_tab, kxx, bxx, byy, byy_full) in rows {
