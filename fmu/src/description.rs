@@ -158,7 +158,7 @@ fn type_names(t: Type) -> (&'static str, &'static str) {
 fn state_reference(setup: &Setup, vars: &[Variable], c: Continuous, pad: Option<usize>) -> usize {
     let i = vars
         .iter()
-        .position(|w| w.field == Field::Output(c.output()) && w.pad == pad)
+        .position(|w| w.field == Field::Output(c.output()) && w.element == pad)
         .expect("every state is an output of the table");
     match setup.version {
         Version::Fmi2 => i + 1,
@@ -223,7 +223,7 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
         let d = escape(&v.description);
         let mut t = type_attributes(v);
         if let Field::Derivative(c) = v.field {
-            let _ = write!(t, " derivative=\"{}\"", state_reference(setup, &vars, c, v.pad));
+            let _ = write!(t, " derivative=\"{}\"", state_reference(setup, &vars, c, v.element));
         }
         match setup.version {
             Version::Fmi2 if v.ty == Type::Str => {
@@ -258,7 +258,7 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
                     escape(&v.name),
                     v.vr
                 );
-                if v.per_pad() {
+                if v.field.per_pad() {
                     let _ = writeln!(out, "{head}>\n      <Dimension start=\"{}\"/>\n    </{ty}>", v.count);
                 } else {
                     let _ = writeln!(out, "{head}/>");

@@ -1,28 +1,29 @@
 //! Model Exchange in the shared FMI layer: the call-order state machine of FMI 2.0.4 section 3.2
 //! and FMI 3.0 section 3.2 (Instantiated, InitializationMode, EventMode, ContinuousTimeMode,
 //! Terminated) and the functions a host's integrator calls. `fmi2` and `fmi3` translate C types
-//! to these; the model ([`crate::model`]) evaluates.
+//! to these; the model evaluates ([`FmuModel`]'s Model Exchange hooks).
 //!
-//! The only event is the film limit: the event indicator (`film_limit_margin`) falls through 0
-//! where a co-simulation step would stop; the host then enters event mode, and
-//! NewDiscreteStates / UpdateDiscreteStates ends the simulation (terminateSimulation) with a
-//! message. The instance then refuses to continue in continuous time.
+//! The only events are terminal ([`FmuModel::terminal_event`]; the bearing's is the film limit:
+//! its event indicator `film_limit_margin` falls through 0 where a co-simulation step would
+//! stop): the host then enters event mode, and NewDiscreteStates / UpdateDiscreteStates ends the
+//! simulation (terminateSimulation) with the model's message. The instance then refuses to
+//! continue in continuous time.
 
 use crate::instance::{Instance, Phase};
 use crate::logger::{DISCARD, Status};
-use crate::variables::{Continuous, Field};
+use crate::model_interface::{FmuModel, StateRole};
 
 /// What NewDiscreteStates / UpdateDiscreteStates tells the host.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DiscreteUpdate {
-    /// The film limit has been reached: the host must terminate.
+    /// A terminal event has been reached: the host must terminate.
     pub terminate: bool,
 }
 
-impl Instance {
+impl<M: FmuModel> Instance<M> {
     /// Refuse Model Exchange calls on a co-simulation instance.
     fn exchange_allowed(&mut self, func: &str, phases: &[Phase]) -> bool {
-        if !self.model.exchange {
+        if !self.exchange {
             self.error(&format!(
                 "{func}: this instance was instantiated for co-simulation, which has no event mode or continuous-time mode (hasEventMode = false); Model Exchange needs fmi2ModelExchange / fmi3InstantiateModelExchange"
             ));
@@ -46,44 +47,39 @@ impl Instance {
         Status::Ok
     }
 
-    /// NewDiscreteStates (FMI 2) / UpdateDiscreteStates (FMI 3): the model has no discrete
-    /// states; at the film limit it asks to terminate, with the reason logged.
+    /// NewDiscreteStates (FMI 2) / UpdateDiscreteStates (FMI 3): no discrete states; at a
+    /// terminal event the host is asked to terminate, with the reason logged.
     pub fn new_discrete_states(&mut self, func: &str) -> Result<DiscreteUpdate, Status> {
         if !self.exchange_allowed(func, &[Phase::EventMode]) {
             return Err(Status::Error);
         }
-        let margin = self.model.film_limit_margin().map_err(|e| self.error(&format!("{func}: {e}")))?;
-        if margin <= 0.0 {
-            self.reach_film_limit(func, margin);
-        }
+        self.check_terminal_event(func)?;
         Ok(DiscreteUpdate { terminate: self.terminated })
     }
 
-    /// Log the end of the simulation at the film limit and ask to terminate.
-    fn reach_film_limit(&mut self, func: &str, margin: f64) {
-        if self.terminated {
-            return;
+    /// Ask the model whether its run has ended; the first time it has, log why and ask to
+    /// terminate.
+    fn check_terminal_event(&mut self, func: &str) -> Result<(), Status> {
+        let time = self.time();
+        let ended = self.model.terminal_event(time).map_err(|e| self.error(&format!("{func}: {e}")))?;
+        if let Some(why) = ended
+            && !self.terminated
+        {
+            self.terminated = true;
+            self.log.log(Status::Discard, DISCARD, &format!("{func}: {why}"));
         }
-        self.terminated = true;
-        let limit = self.model.params.min_film_fraction;
-        self.log.log(
-            Status::Discard,
-            DISCARD,
-            &format!(
-                "{func}: the minimum film fell below its limit of {limit} of the pad clearance at t = {} s (film_limit_margin = {margin:e} m): the simulation ends (terminateSimulation); the state is that of the event",
-                self.time()
-            ),
-        );
+        Ok(())
     }
 
-    /// EnterContinuousTimeMode: from event mode, unless the film limit ended the simulation.
+    /// EnterContinuousTimeMode: from event mode, unless a terminal event ended the simulation.
     pub fn enter_continuous_time_mode(&mut self, func: &str) -> Status {
         if !self.exchange_allowed(func, &[Phase::EventMode]) {
             return Status::Error;
         }
         if self.terminated {
             return self.error(&format!(
-                "{func}: the simulation has ended at the film limit (t = {} s): call Terminate",
+                "{func}: the simulation has ended at {} (t = {} s): call Terminate",
+                M::TERMINAL_EVENT,
                 self.time()
             ));
         }
@@ -91,16 +87,14 @@ impl Instance {
         Status::Ok
     }
 
-    /// CompletedIntegratorStep: nothing is evaluated (the margin is the geometry's minimum
-    /// film, no film solve); past the film limit the host is asked to terminate.
+    /// CompletedIntegratorStep: past a terminal event the host is asked to terminate (the
+    /// bearing evaluates nothing for it: its margin is the geometry's minimum film, no film
+    /// solve).
     pub fn completed_integrator_step(&mut self, func: &str) -> Result<DiscreteUpdate, Status> {
         if !self.exchange_allowed(func, &[Phase::ContinuousTime]) {
             return Err(Status::Error);
         }
-        let margin = self.model.film_limit_margin().map_err(|e| self.error(&format!("{func}: {e}")))?;
-        if margin <= 0.0 {
-            self.reach_film_limit(func, margin);
-        }
+        self.check_terminal_event(func)?;
         Ok(DiscreteUpdate { terminate: self.terminated })
     }
 
@@ -130,10 +124,10 @@ impl Instance {
 
     /// The number of continuous states and event indicators (FMI 3 asks for them).
     pub fn exchange_sizes(&mut self, func: &str) -> Result<(usize, usize), Status> {
-        if !self.model.exchange {
+        if !self.exchange {
             return Err(self.error(&format!("{func}: this instance was instantiated for co-simulation")));
         }
-        Ok((crate::variables::continuous_len(self.model.setup.pads), 1))
+        Ok((self.model.continuous_len(), self.model.event_indicator_count()))
     }
 
     /// Check the host's count of states `n` against the FMU's.
@@ -145,7 +139,7 @@ impl Instance {
     }
 
     fn states_len(&self) -> usize {
-        crate::variables::continuous_len(self.model.setup.pads)
+        self.model.continuous_len()
     }
 
     pub fn set_continuous_states(&mut self, func: &str, x: &[f64]) -> Status {
@@ -157,7 +151,8 @@ impl Instance {
         }
         if self.terminated {
             return self.error(&format!(
-                "{func}: the simulation has ended at the film limit (t = {} s): call Terminate",
+                "{func}: the simulation has ended at {} (t = {} s): call Terminate",
+                M::TERMINAL_EVENT,
                 self.time()
             ));
         }
@@ -173,18 +168,30 @@ impl Instance {
         if !self.exchange_allowed(func, Self::EXCHANGE_GET_PHASES) {
             return Err(Status::Error);
         }
-        let expected = if what == Quantity::EventIndicators { 1 } else { self.states_len() };
+        let expected =
+            if what == Quantity::EventIndicators { self.model.event_indicator_count() } else { self.states_len() };
         self.check_count(func, what.name(), n, expected)?;
         let values = match what {
             Quantity::States => self.model.continuous_states(),
             Quantity::Derivatives => self.model.continuous_derivatives(),
             Quantity::Nominals => self.model.continuous_nominals(),
-            Quantity::EventIndicators => self.model.film_limit_margin().map(|m| vec![m]),
+            Quantity::EventIndicators => self.model.event_indicators(),
         };
         let values = values.map_err(|e| self.error(&format!("{func}: {e}")))?;
+        if values.len() != expected {
+            return Err(self.error(&format!(
+                "{func}: the model gave {} {}, not {expected}",
+                values.len(),
+                what.name()
+            )));
+        }
         if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-            let names = self.model.continuous_names();
-            let name = if what == Quantity::EventIndicators { "film_limit_margin" } else { names[k].as_str() };
+            let names = if what == Quantity::EventIndicators {
+                self.model.event_indicator_names()
+            } else {
+                self.model.continuous_names()
+            };
+            let name = names.get(k).map_or("?", String::as_str);
             return Err(self.error(&format!("{func}: {} of {name} is {} (not finite)", what.name(), values[k])));
         }
         Ok(values)
@@ -193,13 +200,13 @@ impl Instance {
     /// A directional-derivative request of state derivatives with respect to states (the
     /// Jacobian): any known that is a state or unknown that is a derivative makes it one.
     pub(crate) fn is_state_jacobian_request(&self, knowns: &[u32], unknowns: &[u32]) -> bool {
-        let state = |vr: &u32| matches!(self.variable(*vr).map(|v| v.field), Some(Field::Output(o)) if Continuous::of_output(o).is_some());
-        let derivative = |vr: &u32| matches!(self.variable(*vr).map(|v| v.field), Some(Field::Derivative(_)));
-        knowns.iter().any(state) || unknowns.iter().any(derivative)
+        let role = |vr: &u32| self.variable(*vr).and_then(|v| self.model.state_entries(v)).map(|(r, _)| r);
+        knowns.iter().any(|vr| role(vr) == Some(StateRole::State))
+            || unknowns.iter().any(|vr| role(vr) == Some(StateRole::Derivative))
     }
 
-    /// `sensitivity = (∂ẋ/∂x) seed` for derivative unknowns and state knowns, from the system
-    /// Jacobian (pad film matrices, massless rates condensed).
+    /// `sensitivity = (∂ẋ/∂x) seed` for derivative unknowns and state knowns, from the model's
+    /// Jacobian ([`FmuModel::continuous_jacobian`]).
     pub(crate) fn state_directional_derivative(
         &mut self,
         func: &str,
@@ -208,19 +215,16 @@ impl Instance {
         seed: &[f64],
         n_out: usize,
     ) -> Result<Vec<f64>, Status> {
-        let pads = self.model.setup.pads;
-        // Each variable's entries in the state vector (an FMI 3 array: one per pad).
-        let indices = |inst: &mut Instance, vrs: &[u32], derivative: bool| -> Result<Vec<usize>, Status> {
+        // Each variable's entries in the state vector (an FMI 3 array: one per element).
+        let indices = |inst: &mut Self, vrs: &[u32], derivative: bool| -> Result<Vec<usize>, Status> {
             let mut out = Vec::new();
             for &vr in vrs {
                 let Some(v) = inst.variable(vr).cloned() else {
                     return Err(inst.error(&format!("{func}: no variable with value reference {vr}")));
                 };
-                let c = match v.field {
-                    Field::Derivative(c) if derivative => c,
-                    Field::Output(o) if !derivative && Continuous::of_output(o).is_some() => {
-                        Continuous::of_output(o).expect("checked")
-                    }
+                let want = if derivative { StateRole::Derivative } else { StateRole::State };
+                match inst.model.state_entries(&v) {
+                    Some((role, entries)) if role == want => out.extend(entries),
                     _ => {
                         let want = if derivative { "a state derivative der(...)" } else { "a continuous state" };
                         return Err(inst.error(&format!(
@@ -228,11 +232,6 @@ impl Instance {
                             v.name
                         )));
                     }
-                };
-                match v.pad {
-                    Some(p) => out.push(c.index(p, pads)),
-                    None if c.per_pad() => out.extend((0..pads).map(|p| c.index(p, pads))),
-                    None => out.push(c.index(0, pads)),
                 }
             }
             Ok(out)

@@ -13,14 +13,24 @@ use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use crate::exchange::Quantity;
-use crate::guard::{c_str, get_values, guarded, set_values, slice, slice_mut};
-use crate::instance::{Experiment, Instance, Phase};
+use crate::guard::{self, c_str, get_values, set_values, slice, slice_mut};
+use crate::instance::Phase;
 use crate::logger::{ERROR, Fmi2Logger, Logger, LoggerFn, Status};
+use crate::model_interface::{Accessor, Version};
 use crate::resource_uri::{FMI2_ARGUMENT, resource_path};
 use crate::states;
-use crate::variables::{Accessor, Version};
 
 type Component = *mut c_void;
+/// This binary's instance: the shared layer over the model it exports ([`crate::Exported`]).
+type Instance = crate::instance::Instance<crate::Exported>;
+
+/// [`guard::guarded`] on this binary's instances.
+///
+/// # Safety
+/// As [`guard::guarded`].
+unsafe fn guarded(c: Component, func: &str, body: impl FnOnce(&mut Instance) -> Status) -> c_int {
+    unsafe { guard::guarded(c, func, body) }
+}
 type Vr = c_uint;
 
 #[repr(C)]
@@ -101,9 +111,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: an instance pointer from fmi2Instantiate, freed once (the contract above).
-        let inst = unsafe { Box::from_raw(c as *mut Instance) };
-        inst.model.flush_stream();
-        drop(inst);
+        unsafe { Box::from_raw(c as *mut Instance) }.free();
     }));
 }
 
@@ -165,7 +173,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> c_int {
     unsafe {
         guarded(c, f, |inst| {
             let e = inst.experiment;
-            inst.enter_initialization(f, Experiment::new(e.tolerance, e.start, e.stop))
+            inst.enter_initialization(f, Instance::experiment(e.tolerance, e.start, e.stop))
         })
     }
 }
@@ -314,7 +322,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> c_
 /// See the module's contract; `state` is NULL or points to NULL or a state made here.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut *mut c_void) -> c_int {
-    unsafe { guarded(c, "fmi2FreeFMUstate", |_| states::free(state)) }
+    unsafe { guarded(c, "fmi2FreeFMUstate", |_| states::free::<crate::Exported>(state)) }
 }
 
 /// # Safety

@@ -15,14 +15,23 @@ use std::ffi::{c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use crate::exchange::Quantity;
-use crate::guard::{c_str, get_values, guarded, set_values, slice, slice_mut};
-use crate::instance::{Experiment, Instance};
+use crate::guard::{self, c_str, get_values, set_values, slice, slice_mut};
 use crate::logger::{ERROR, Fmi3Logger, Logger, LoggerFn, Status};
+use crate::model_interface::{Accessor, Causality, FmuModel, Version};
 use crate::resource_uri::{FMI3_ARGUMENT, resource_path};
 use crate::states;
-use crate::variables::{Accessor, Field, Version, dependencies};
 
 type Inst = *mut c_void;
+/// This binary's instance: the shared layer over the model it exports ([`crate::Exported`]).
+type Instance = crate::instance::Instance<crate::Exported>;
+
+/// [`guard::guarded`] on this binary's instances.
+///
+/// # Safety
+/// As [`guard::guarded`].
+unsafe fn guarded(inst: Inst, func: &str, body: impl FnOnce(&mut Instance) -> Status) -> c_int {
+    unsafe { guard::guarded(inst, func, body) }
+}
 type Vr = u32;
 /// C `bool`: taken as a byte so that a host's non-0/1 value is not undefined behaviour.
 type Bool = u8;
@@ -168,9 +177,7 @@ pub unsafe extern "C" fn fmi3FreeInstance(inst: Inst) {
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: an instance from fmi3InstantiateCoSimulation, freed once (the contract above).
-        let i = unsafe { Box::from_raw(inst as *mut Instance) };
-        i.model.flush_stream();
-        drop(i);
+        unsafe { Box::from_raw(inst as *mut Instance) }.free();
     }));
 }
 
@@ -188,7 +195,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     let f = "fmi3EnterInitializationMode";
     unsafe {
         guarded(inst, f, |i| {
-            let e = Experiment::new(
+            let e = Instance::experiment(
                 (tolerance_defined != 0).then_some(tolerance),
                 start,
                 (stop_defined != 0).then_some(stop),
@@ -387,12 +394,12 @@ fn output_dependencies(i: &mut Instance, func: &str, vr: Vr) -> Result<Vec<Vr>, 
     let Some(v) = i.vars.iter().find(|v| v.vr == vr).cloned() else {
         return Err(i.error(&format!("{func}: no variable with value reference {vr}")));
     };
-    let Field::Output(out) = v.field else {
+    if v.causality != Causality::Output {
         return Err(i.error(&format!("{func}: {} is not an output", v.name)));
-    };
-    let deps = dependencies(&i.model.setup, out);
-    let is_dep = |f: Field| matches!(f, Field::Input(input) if deps.contains(&input));
-    Ok(i.vars.iter().filter(|w| is_dep(w.field)).map(|w| w.vr).collect())
+    }
+    let deps = i.model.dependencies(v.field);
+    let is_dep = |w: &&crate::model_interface::Variable<_>| w.causality == Causality::Input && deps.contains(&w.field);
+    Ok(i.vars.iter().filter(is_dep).map(|w| w.vr).collect())
 }
 
 /// # Safety
@@ -479,7 +486,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(inst: Inst, state: *mut c_void) -> c_in
 /// See the module's contract; `state` is NULL or points to NULL or a state made here.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3FreeFMUState(inst: Inst, state: *mut *mut c_void) -> c_int {
-    unsafe { guarded(inst, "fmi3FreeFMUState", |_| states::free(state)) }
+    unsafe { guarded(inst, "fmi3FreeFMUState", |_| states::free::<crate::Exported>(state)) }
 }
 
 /// # Safety

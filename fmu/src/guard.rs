@@ -8,7 +8,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use crate::instance::{Instance, Phase};
 use crate::logger::{CALLS, ERROR, Status};
-use crate::variables::Accessor;
+use crate::model_interface::{Accessor, FmuModel};
 
 // A build with panic = "abort" would turn every guard below into a crash of the host.
 #[cfg(panic = "abort")]
@@ -24,12 +24,16 @@ compile_error!("tiltpad-fmu must be built with panic = \"unwind\": its guards ca
 /// `ptr` is NULL or an instance returned by this library's instantiate functions and not yet
 /// freed; one instance is used by one thread at a time (the FMI contract). Whatever pointers the
 /// body dereferences are the caller's to vouch for.
-pub unsafe fn guarded(ptr: *mut c_void, func: &str, body: impl FnOnce(&mut Instance) -> Status) -> c_int {
+pub unsafe fn guarded<M: FmuModel>(
+    ptr: *mut c_void,
+    func: &str,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
+) -> c_int {
     if ptr.is_null() {
         return Status::Error as c_int;
     }
     // SAFETY: see the function's contract.
-    let inst = unsafe { &mut *(ptr as *mut Instance) };
+    let inst = unsafe { &mut *(ptr as *mut Instance<M>) };
     if inst.log.on && inst.log.categories[CALLS] {
         inst.log.log(Status::Ok, CALLS, func);
     }
@@ -99,8 +103,8 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
 /// # Safety
 /// `vr` points to `nvr` value references and `out` to `n` writable values (or each is NULL /
 /// the count 0), as the FMI get functions require.
-pub unsafe fn get_values<T>(
-    inst: &mut Instance,
+pub unsafe fn get_values<M: FmuModel, T>(
+    inst: &mut Instance<M>,
     func: &str,
     acc: Accessor,
     vr: *const u32,
@@ -132,8 +136,8 @@ pub unsafe fn get_values<T>(
 /// # Safety
 /// `vr` points to `nvr` value references and `values` to `n` values (or each is NULL / the
 /// count 0), as the FMI set functions require.
-pub unsafe fn set_values<T: Copy>(
-    inst: &mut Instance,
+pub unsafe fn set_values<M: FmuModel, T: Copy>(
+    inst: &mut Instance<M>,
     func: &str,
     acc: Accessor,
     vr: *const u32,

@@ -1,6 +1,10 @@
 //! The shared FMI layer: one [`Instance`] per instantiation, the call-order state machine,
 //! value-reference lookup, the experiment and the FMU state. `fmi2` and `fmi3` only translate C
 //! types to these calls, inside the guard of [`crate::guard`].
+//!
+//! The layer is generic over its model ([`FmuModel`]): it knows variables, values, steps, time
+//! and FMU states, and nothing of what the model simulates (the bearing is
+//! [`crate::model::Model`], bound to the exports once, as [`crate::Exported`]).
 
 use std::collections::HashMap;
 use std::ffi::{CString, c_char};
@@ -9,9 +13,9 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::logger::{DISCARD, ERROR, EVENTS, LOG_CATEGORIES, Logger, Status, WARNING};
-use crate::model::{Model, Snapshot, StepStop};
-use crate::setup;
-use crate::variables::{Accessor, Causality, Field, Input, RELATIVE_TOLERANCE_RANGE, Type, Variable, Version, table};
+use crate::model_interface::{
+    Accessor, Causality, FmuModel, ModelSnapshot, Notice, Resources, StepStop, Type, Variable, Version,
+};
 
 /// Where an instance is in its life (the union of the FMI 2 and FMI 3 co-simulation states we use).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -19,20 +23,20 @@ pub enum Phase {
     Instantiated,
     Initialization,
     Stepping,
-    /// Model Exchange: discrete changes (the start, the film-limit event).
+    /// Model Exchange: discrete changes (the start, a terminal event).
     EventMode,
     /// Model Exchange: the host integrates the continuous states.
     ContinuousTime,
-    /// A step stopped early (film collapse): state and outputs of the last good time.
+    /// A step stopped early (the model left its valid range, or its work bound): state and outputs of the last good time.
     Discarded,
     Terminated,
     Error,
 }
 
-/// An FMU state handed to the host: the model's snapshot and the instance's own bookkeeping
+/// An FMU state handed to the host: the model's snapshot `S` and the instance's own bookkeeping
 /// (phase, experiment), everything that shapes the future.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FmuState {
+pub struct FmuState<S> {
     pub guid: String,
     pub phase: Phase,
     /// The experiment a host set up (FMI 2 SetupExperiment), applied at
@@ -43,10 +47,10 @@ pub struct FmuState {
     pub time: f64,
     pub stop_time: Option<f64>,
     pub terminated: bool,
-    pub snapshot: Snapshot,
+    pub snapshot: S,
 }
 
-pub struct Instance {
+pub struct Instance<M: FmuModel> {
     pub version: Version,
     pub guid: String,
     pub log: Logger,
@@ -55,10 +59,12 @@ pub struct Instance {
     /// saved in the error state (FMI 2 allows it) is the state of that phase, which the failed
     /// call did not change.
     pub before_error: Phase,
-    pub model: Model,
-    pub vars: Vec<Variable>,
+    pub model: M,
+    /// Instantiated for Model Exchange (otherwise co-simulation).
+    pub exchange: bool,
+    pub vars: Vec<Variable<M::Field>>,
     by_vr: HashMap<u32, usize>,
-    /// All values of the table (per-pad arrays counted per pad): no request can need more.
+    /// All values of the table (arrays counted per element): no request can need more.
     total_values: usize,
     pub start_time: f64,
     /// The time the last step reached as the host counts it (currentCommunicationPoint +
@@ -82,9 +88,9 @@ pub struct Experiment {
 }
 
 impl Experiment {
-    /// Checked: finite start, stop after it, a tolerance within the bounds `relative_tolerance`
-    /// declares (the host's replaces it).
-    pub fn new(tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<Self, String> {
+    /// Checked: finite start, stop after it, a tolerance within the model's bounds
+    /// ([`FmuModel::TOLERANCE_RANGE`]: the host's replaces the model's own).
+    pub fn new<M: FmuModel>(tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<Self, String> {
         if !start.is_finite() {
             return Err(format!("startTime {start} is not finite"));
         }
@@ -93,17 +99,23 @@ impl Experiment {
         {
             return Err(format!("stopTime {s}: allowed a finite time >= startTime {start}"));
         }
-        let (lo, hi) = RELATIVE_TOLERANCE_RANGE;
+        let (lo, hi) = M::TOLERANCE_RANGE;
         if let Some(t) = tolerance
             && !(t >= lo && t <= hi)
         {
-            return Err(format!("tolerance {t}: allowed {lo:e} to {hi} (the bounds of relative_tolerance)"));
+            let name = M::TOLERANCE_NAME;
+            return Err(format!("tolerance {t}: allowed {lo:e} to {hi} (the bounds of {name})"));
         }
         Ok(Experiment { tolerance, start, stop })
     }
 }
 
-impl Instance {
+impl<M: FmuModel> Instance<M> {
+    /// An experiment checked against this model's tolerance bounds (see [`Experiment::new`]).
+    pub fn experiment(tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<Experiment, String> {
+        Experiment::new::<M>(tolerance, start, stop)
+    }
+
     /// Create an instance, or log why not and return None.
     pub fn create(
         version: Version,
@@ -112,7 +124,7 @@ impl Instance {
         resources: Result<std::path::PathBuf, String>,
         log: Logger,
         model_exchange: bool,
-    ) -> Option<Box<Instance>> {
+    ) -> Option<Box<Self>> {
         let fail = |msg: String| {
             log.log(Status::Error, ERROR, &format!("instantiate: {msg}"));
             None
@@ -125,19 +137,13 @@ impl Instance {
             Ok(d) => d,
             Err(e) => return fail(e),
         };
-        let (setup, cfg, text) = match setup::load(Path::new(&dir)) {
-            Ok(x) => x,
-            Err(e) => return fail(format!("bad resources: {e}")),
+        let Resources { mut model, version: packaged, guid, exchange_refusal } = match M::load(Path::new(&dir)) {
+            Ok(r) => r,
+            Err(e) => return fail(e),
         };
-        if setup.rerun && !cfg!(feature = "rerun") {
-            return fail(
-                "the resources declare rerun_target but this binary was built without the rerun feature".into(),
-            );
+        if packaged != version {
+            return fail(format!("the resources are those of an FMI {packaged:?} FMU"));
         }
-        if setup.version != version {
-            return fail(format!("the resources are those of an FMI {:?} FMU", setup.version));
-        }
-        let guid = setup::guid(&setup, &text);
         let word = if version == Version::Fmi2 { "GUID" } else { "instantiationToken" };
         match token {
             Some(t) if t == guid => {}
@@ -148,18 +154,13 @@ impl Instance {
             }
             None => return fail(format!("{word} is NULL")),
         }
-        if model_exchange && !setup.model_exchange {
-            let why = match setup.coupling {
-                crate::variables::Coupling::Bearing => "a bearing FMU's journal is the host's input, not a state",
-                crate::variables::Coupling::Journal => "its pads have inertia or mass (rate states)",
-            };
+        if model_exchange && let Some(why) = exchange_refusal {
             return fail(format!("this FMU supports co-simulation only: {why}"));
         }
-        let vars = table(&setup);
+        let vars = model.variables();
         let by_vr = vars.iter().enumerate().map(|(i, v)| (v.vr, i)).collect();
         let total_values = vars.iter().map(|v| v.count).sum();
-        let mut model = Model::new(setup, cfg);
-        model.exchange = model_exchange;
+        model.set_exchange(model_exchange);
         let inst = Box::new(Instance {
             version,
             guid,
@@ -167,6 +168,7 @@ impl Instance {
             phase: Phase::Instantiated,
             before_error: Phase::Instantiated,
             model,
+            exchange: model_exchange,
             vars,
             by_vr,
             total_values,
@@ -178,12 +180,26 @@ impl Instance {
             strings: Vec::new(),
         });
         inst.event(&format!(
-            "instantiated for {}: {} coupling, {} pads",
+            "instantiated for {}: {}",
             if model_exchange { "Model Exchange" } else { "co-simulation" },
-            inst.model.setup.coupling.name(),
-            inst.model.setup.pads
+            inst.model.summary()
         ));
         Some(inst)
+    }
+
+    /// FreeInstance: the model flushes what it writes outside, then everything is dropped.
+    pub fn free(self: Box<Self>) {
+        self.model.flush();
+    }
+
+    /// Log a model's notices.
+    fn notify(&self, notices: &[Notice]) {
+        for n in notices {
+            match n {
+                Notice::Event(m) => self.event(m),
+                Notice::Warning(m) => self.warning(m),
+            }
+        }
     }
 
     pub fn error(&mut self, msg: &str) -> Status {
@@ -267,7 +283,7 @@ impl Instance {
         if !self.allowed(func, &[Phase::Instantiated]) {
             return Status::Error;
         }
-        match Experiment::new(tolerance, start, stop) {
+        match Self::experiment(tolerance, start, stop) {
             Ok(e) => {
                 self.experiment = e;
                 Status::Ok
@@ -284,11 +300,10 @@ impl Instance {
             Ok(e) => e,
             Err(msg) => return self.error(&format!("{func}: {msg}")),
         };
-        self.model.host_tolerance = e.tolerance;
+        self.model.enter_initialization(e.tolerance);
         self.start_time = e.start;
         self.clock = None;
         self.stop_time = e.stop;
-        self.model.discard_simulation();
         self.phase = Phase::Initialization;
         Status::Ok
     }
@@ -297,37 +312,11 @@ impl Instance {
         if !self.allowed(func, &[Phase::Initialization]) {
             return Status::Error;
         }
-        let journal_fmu = self.model.setup.coupling == crate::variables::Coupling::Journal;
-        let (unbalance, journal_mass, speed) =
-            (self.model.params.unbalance, self.model.params.journal_mass, self.model.inputs.speed);
-        match self.model.simulation() {
-            Ok(sim) => {
-                let eq = sim.equilibrium();
-                let msg = format!(
-                    "initialised at the static equilibrium: journal at ({:.4e}, {:.4e}) m, attitude {:.2} deg, {} iterations",
-                    eq.x,
-                    eq.y,
-                    eq.attitude_angle().to_degrees(),
-                    eq.iterations
-                );
-                // The CLI's plausibility warnings, with the parameters the host set (viscosity,
-                // unbalance on the journal mass): values the model runs with but no bearing has.
-                let mut implausible = tiltpad::plausibility::check(sim.bearing(), Some(eq));
-                // The tabulated model's tables: their cost and the error bound they state.
-                let tables = sim.tabulation_report();
-                if journal_fmu {
-                    implausible.extend(tiltpad::plausibility::unbalance("unbalance", unbalance, journal_mass, speed));
-                }
-                self.model.started = true;
-                self.event(&msg);
-                if let Some(r) = tables {
-                    self.event(&format!("{func}: {r}"));
-                }
-                for w in &implausible {
-                    self.warning(&format!("{func}: implausible input: {w}"));
-                }
+        match self.model.exit_initialization(func) {
+            Ok(notices) => {
+                self.notify(&notices);
                 // Model Exchange starts in event mode (FMI 2.0.4 section 3.2.3, FMI 3.0 section 3.2).
-                self.phase = if self.model.exchange { Phase::EventMode } else { Phase::Stepping };
+                self.phase = if self.exchange { Phase::EventMode } else { Phase::Stepping };
                 Status::Ok
             }
             Err(e) => self.error(&format!("{func}: initialisation failed: {e}")),
@@ -338,17 +327,15 @@ impl Instance {
         if !self.allowed(func, &[Phase::Stepping, Phase::EventMode, Phase::ContinuousTime, Phase::Discarded]) {
             return Status::Error;
         }
-        self.model.flush_stream();
-        // How the tabulated model's tables held in this run (its checks against exact solves).
-        if let Some(r) = self.model.tabulation_report() {
-            self.event(&format!("{func}: {r}"));
-        }
+        self.model.flush();
+        let notices = self.model.terminate(func);
+        self.notify(&notices);
         self.phase = Phase::Terminated;
         Status::Ok
     }
 
     pub fn reset(&mut self) -> Status {
-        self.model.flush_stream();
+        self.model.flush();
         self.model.reset();
         self.phase = Phase::Instantiated;
         self.terminated = false;
@@ -378,12 +365,12 @@ impl Instance {
         4 * self.total_values.max(1)
     }
 
-    pub(crate) fn variable(&self, vr: u32) -> Option<&Variable> {
+    pub(crate) fn variable(&self, vr: u32) -> Option<&Variable<M::Field>> {
         self.by_vr.get(&vr).map(|&i| &self.vars[i])
     }
 
     /// Look up value references of type `ty`: the number of values they hold, checked against
-    /// `n_values` (FMI 3 arrays hold one per pad) and the table before anything is allocated.
+    /// `n_values` (FMI 3 arrays hold one per element) and the table before anything is allocated.
     fn count_values(&mut self, func: &str, acc: Accessor, vrs: &[u32], n_values: usize) -> Result<usize, Status> {
         let max = self.max_request();
         if vrs.len() > max || n_values > max {
@@ -421,21 +408,21 @@ impl Instance {
         }
         let total = self.count_values(func, acc, vrs, n_values)?;
         let mut fields = Vec::with_capacity(total);
+        let mut independent = Vec::with_capacity(total);
         for &vr in vrs {
             let v = self.variable(vr).expect("counted above");
             for e in 0..v.count {
-                fields.push((v.field, v.pad.unwrap_or(e)));
+                fields.push((v.field, v.element.unwrap_or(e)));
+                independent.push(v.causality == Causality::Independent);
             }
         }
         let mut out = vec![0.0; total];
-        if let Err(e) = self.model.get_many(&fields, &mut out) {
+        if let Err(e) = self.model.get(&fields, &mut out) {
             return Err(self.error(&format!("{func}: {e}")));
         }
         let time = self.time();
-        for (o, (f, _)) in out.iter_mut().zip(&fields) {
-            if *f == Field::Time {
-                *o = time;
-            }
+        for (o, _) in out.iter_mut().zip(&independent).filter(|(_, t)| **t) {
+            *o = time;
         }
         if let Some(k) = out.iter().position(|v| !v.is_finite()) {
             let name = self.vars.iter().find(|v| v.field == fields[k].0).map_or("?", |v| v.name.as_str()).to_string();
@@ -479,8 +466,8 @@ impl Instance {
             }
             batch.push((v.field, v.name.clone(), x));
         }
-        let named: Vec<(Field, &str, f64)> = batch.iter().map(|(f, n, x)| (*f, n.as_str(), *x)).collect();
-        match self.model.set_values(&named) {
+        let named: Vec<(M::Field, &str, f64)> = batch.iter().map(|(f, n, x)| (*f, n.as_str(), *x)).collect();
+        match self.model.set(&named) {
             Ok(()) => Status::Ok,
             Err(e) => self.error(&format!("{func}: {e}")),
         }
@@ -495,7 +482,7 @@ impl Instance {
         for &vr in vrs {
             match self.variable(vr) {
                 Some(v) if v.ty == Type::Str => {
-                    out.push(CString::new(self.model.rerun_target.replace('\0', "")).unwrap_or_default())
+                    out.push(CString::new(self.model.get_string(v.field).replace('\0', "")).unwrap_or_default())
                 }
                 Some(v) => {
                     let msg = format!("{func}: {} (value reference {vr}) is not a String", v.name);
@@ -530,11 +517,8 @@ impl Instance {
             }
             fields.push((v.field, v.name.clone()));
         }
-        #[cfg(feature = "rerun")]
-        for ((_, name), value) in fields.iter().zip(values) {
-            if !value.is_empty()
-                && let Err(e) = tiltpad::rerun::Target::parse_named(name, value)
-            {
+        for ((field, name), value) in fields.iter().zip(values) {
+            if let Err(e) = self.model.check_string(*field, name, value) {
                 return self.error(&format!("{func}: {e}"));
             }
         }
@@ -546,29 +530,26 @@ impl Instance {
         Status::Ok
     }
 
-    /// FMI 2 input derivatives: order 1 of the speed (the speed ramps over the step). Allowed
-    /// where inputs are set (FMI 2.0.4 section 4.2.4: Instantiated too).
+    /// FMI 2 input derivatives, the orders and inputs the model takes (the bearing: order 1 of
+    /// its one interpolated input). Allowed where inputs are set (FMI 2.0.4 section 4.2.4:
+    /// Instantiated too).
     pub fn set_input_derivatives(&mut self, func: &str, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
         if !self.allowed(func, Self::SET_PHASES) {
             return Status::Error;
         }
-        let mut rate = None;
+        let mut batch = Vec::with_capacity(vrs.len().min(self.vars.len()));
         for ((&vr, &order), &v) in vrs.iter().zip(orders).zip(values) {
             let Some(var) = self.variable(vr) else {
                 return self.error(&format!("{func}: no variable with value reference {vr}"));
             };
-            if var.field != Field::Input(Input::Speed) {
-                let msg = format!("{func}: {}: only the speed input can be interpolated", var.name);
-                return self.error(&msg);
+            if let Err(e) = self.model.check_input_derivative(var.field, &var.name, order) {
+                return self.error(&format!("{func}: {e}"));
             }
-            if order != 1 {
-                return self.error(&format!("{func}: order {order}: only first derivatives are used"));
-            }
-            rate = Some(v);
+            batch.push((var.field, v));
         }
-        match rate.map(|r| self.model.set_speed_rate(r)) {
-            Some(Err(e)) => self.error(&format!("{func}: {e}")),
-            _ => Status::Ok,
+        match self.model.set_input_derivatives(&batch) {
+            Err(e) => self.error(&format!("{func}: {e}")),
+            Ok(()) => Status::Ok,
         }
     }
 
@@ -590,7 +571,7 @@ impl Instance {
         {
             return self.error(&format!("{func}: the step to {end} passes the stop time {stop}"));
         }
-        let discard = |inst: &mut Instance, time: f64, reason: &str, terminate: bool| {
+        let discard = |inst: &mut Self, time: f64, reason: &str, terminate: bool| {
             inst.phase = Phase::Discarded;
             inst.terminated = terminate;
             let t = inst.start_time + time;
@@ -626,7 +607,7 @@ impl Instance {
     /// 4.2.4, FMI 3.0 section 2.3), and in FMI 2 in the error state too, where it is the state
     /// of the phase the failed call left unchanged. Before initialisation nothing is built: the
     /// state holds the values the simulation is built from.
-    pub fn get_state(&mut self, func: &str) -> Result<FmuState, Status> {
+    pub fn get_state(&mut self, func: &str) -> Result<FmuState<M::Snapshot>, Status> {
         use Phase::*;
         let phases: &[Phase] = match self.version {
             Version::Fmi2 => {
@@ -650,17 +631,17 @@ impl Instance {
             // holding it with other inputs is refused when restored (its outputs are not what
             // the model gives with them). If they cannot be applied, the state as it is.
             _ if self.phase == Error => {
-                let _ = self.model.simulation();
+                let _ = self.model.update();
                 self.model.snapshot(true)
             }
             _ => {
-                if let Err(e) = self.model.simulation() {
+                if let Err(e) = self.model.update() {
                     return Err(self.error(&format!("{func}: {e}")));
                 }
                 self.model.snapshot(true)
             }
         };
-        if snapshot.state.is_none() && !matches!(phase, Instantiated | Initialization) {
+        if snapshot.time().is_none() && !matches!(phase, Instantiated | Initialization) {
             return Err(self.error(&format!("{func}: the {phase:?} instance has no simulation to save")));
         }
         Ok(FmuState {
@@ -679,7 +660,7 @@ impl Instance {
     /// a state saved before it terminated, as the FMI Reference FMUs allow: the state includes
     /// the position in the state machine). After an error the simulation is rebuilt from the
     /// state's parameters, so nothing of the failed one survives.
-    pub fn set_state(&mut self, func: &str, s: &FmuState) -> Status {
+    pub fn set_state(&mut self, func: &str, s: &FmuState<M::Snapshot>) -> Status {
         use Phase::*;
         let phases = [Instantiated, Initialization, Stepping, EventMode, ContinuousTime, Discarded, Terminated, Error];
         if !self.allowed(func, &phases) {
@@ -702,7 +683,7 @@ impl Instance {
     }
 
     /// A state from outside (deserialised, or handed back) that this instance can take.
-    fn check_state(&self, s: &FmuState) -> Result<(), String> {
+    fn check_state(&self, s: &FmuState<M::Snapshot>) -> Result<(), String> {
         if s.guid != self.guid {
             return Err(format!("the state belongs to another FMU (GUID {})", s.guid));
         }
@@ -711,21 +692,21 @@ impl Instance {
         }
         let exchange_phase = matches!(s.phase, Phase::EventMode | Phase::ContinuousTime);
         let cosim_phase = matches!(s.phase, Phase::Stepping | Phase::Discarded);
-        if (exchange_phase && !self.model.exchange) || (cosim_phase && self.model.exchange) {
-            let this = if self.model.exchange { "Model Exchange" } else { "co-simulation" };
+        if (exchange_phase && !self.exchange) || (cosim_phase && self.exchange) {
+            let this = if self.exchange { "Model Exchange" } else { "co-simulation" };
             return Err(format!(
                 "a state in the {:?} phase belongs to another interface than this {this} instance",
                 s.phase
             ));
         }
-        if s.snapshot.state.is_none() && !matches!(s.phase, Phase::Instantiated | Phase::Initialization) {
+        if s.snapshot.time().is_none() && !matches!(s.phase, Phase::Instantiated | Phase::Initialization) {
             return Err(format!("a state in the {:?} phase holds its simulation's state", s.phase));
         }
-        if s.phase == Phase::Instantiated && (s.snapshot.state.is_some() || s.snapshot.started) {
+        if s.phase == Phase::Instantiated && (s.snapshot.time().is_some() || s.snapshot.started()) {
             return Err("a state saved before initialisation holds no simulation".into());
         }
         let e = s.experiment;
-        Experiment::new(e.tolerance, e.start, e.stop).map_err(|m| format!("experiment: {m}"))?;
+        Self::experiment(e.tolerance, e.start, e.stop).map_err(|m| format!("experiment: {m}"))?;
         if !s.start_time.is_finite() {
             return Err(format!("startTime {} is not finite", s.start_time));
         }
@@ -736,19 +717,19 @@ impl Instance {
         }
         self.model.check_snapshot(&s.snapshot)?;
         // The host's count of the time, within the round-off of the model's.
-        let model = s.start_time + s.snapshot.state.as_ref().map_or(0.0, |st| st.time);
+        let model = s.start_time + s.snapshot.time().unwrap_or(0.0);
         if !(s.time.is_finite() && (s.time - model).abs() <= 1e-9 * model.abs().max(1.0)) {
             return Err(format!("time {} is not the state's time {model}", s.time));
         }
         Ok(())
     }
 
-    pub fn serialize(&mut self, s: &FmuState) -> Vec<u8> {
+    pub fn serialize(&mut self, s: &FmuState<M::Snapshot>) -> Vec<u8> {
         serde_json::to_vec(s).expect("serialisable")
     }
 
-    pub fn deserialize(&mut self, func: &str, bytes: &[u8]) -> Result<FmuState, Status> {
-        let s: FmuState =
+    pub fn deserialize(&mut self, func: &str, bytes: &[u8]) -> Result<FmuState<M::Snapshot>, Status> {
+        let s: FmuState<M::Snapshot> =
             serde_json::from_slice(bytes).map_err(|e| self.error(&format!("{func}: not a tiltpad FMU state ({e})")))?;
         self.check_state(&s).map_err(|e| self.error(&format!("{func}: {e}")))?;
         Ok(s)
@@ -767,14 +748,14 @@ impl Instance {
         if !self.allowed(func, &[Initialization, Stepping, EventMode, ContinuousTime, Discarded, Terminated]) {
             return Err(Status::Error);
         }
-        if self.model.exchange && self.is_state_jacobian_request(knowns, unknowns) {
+        if self.exchange && self.is_state_jacobian_request(knowns, unknowns) {
             return self.state_directional_derivative(func, unknowns, knowns, seed, n_out);
         }
         let mut known = Vec::with_capacity(knowns.len().min(self.vars.len()));
         for &vr in knowns {
-            match self.variable(vr).map(|v| (v.field, v.name.clone())) {
-                Some((Field::Input(i), _)) => known.push(i),
-                Some((_, name)) => return Err(self.error(&format!("{func}: known {name} is not an input"))),
+            match self.variable(vr).map(|v| (v.field, v.causality, v.name.clone())) {
+                Some((i, Causality::Input, _)) => known.push(i),
+                Some((_, _, name)) => return Err(self.error(&format!("{func}: known {name} is not an input"))),
                 None => return Err(self.error(&format!("{func}: no variable with value reference {vr}"))),
             }
         }
@@ -784,12 +765,14 @@ impl Instance {
         let mut unknown = Vec::with_capacity(unknowns.len().min(self.vars.len()));
         let mut total = 0usize;
         for &vr in unknowns {
-            match self.variable(vr).map(|v| (v.field, v.pad, v.count, v.name.clone())) {
-                Some((Field::Output(o), pad, count, _)) => {
+            match self.variable(vr).map(|v| (v.field, v.causality, v.element, v.count, v.name.clone())) {
+                Some((o, Causality::Output, element, count, _)) => {
                     total += count;
-                    unknown.push((o, pad, count));
+                    unknown.push((o, element, count));
                 }
-                Some((_, _, _, name)) => return Err(self.error(&format!("{func}: unknown {name} is not an output"))),
+                Some((_, _, _, _, name)) => {
+                    return Err(self.error(&format!("{func}: unknown {name} is not an output")));
+                }
                 None => return Err(self.error(&format!("{func}: no variable with value reference {vr}"))),
             }
         }
@@ -797,14 +780,14 @@ impl Instance {
             return Err(self.error(&format!("{func}: {n_out} sensitivity values for {total} unknown values")));
         }
         let mut out = Vec::with_capacity(total);
-        for (o, pad, count) in unknown {
+        for (o, element, count) in unknown {
             for e in 0..count {
                 let mut acc = 0.0;
                 for (k, s) in known.iter().zip(seed) {
                     if *s == 0.0 {
                         continue;
                     }
-                    match self.model.derivative(o, pad.unwrap_or(e), *k) {
+                    match self.model.derivative(o, element.unwrap_or(e), *k) {
                         Ok(d) => acc += d * s,
                         Err(err) => return Err(self.error(&format!("{func}: {err}"))),
                     }

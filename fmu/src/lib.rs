@@ -1,9 +1,16 @@
 //! tiltpad as an FMI co-simulation FMU (FMI 2.0 and 3.0 from one binary).
 //!
-//! - [`variables`]: the one table everything is generated from;
-//! - [`values`]: parameters and inputs, and their checks;
-//! - [`model`]: the core's `Simulation` they drive, snapshots, derivatives;
-//! - [`instance`]: the shared FMI layer (state machine, experiment, FMU state);
+//! The FMI layer and the model meet at one trait, [`model_interface::FmuModel`]:
+//!
+//! - [`model_interface`]: the trait, and the vocabulary both sides share (variables, types,
+//!   causalities, step stops);
+//! - [`instance`], [`exchange`]: the FMI layer, generic over the model (state machine,
+//!   experiment, FMU state, Model Exchange; it knows variables, values, steps and states, no
+//!   bearing);
+//! - [`variables`]: the bearing's one table everything is generated from;
+//! - [`values`]: its parameters and inputs, and their checks;
+//! - [`model`]: the bearing model (the core's `Simulation` they drive, snapshots, derivatives),
+//!   the `FmuModel` this binary exports ([`Exported`]);
 //! - [`guard`]: the boundary: the guard of every export, checked host pointers and counts;
 //! - [`logger`], [`states`]: status codes and the host's logger; FMU-state calls;
 //! - [`resource_uri`]: the host's resource location (`file:` URI, Windows or POSIX) as a path;
@@ -23,6 +30,7 @@ pub mod guard;
 pub mod instance;
 pub mod logger;
 pub mod model;
+pub mod model_interface;
 pub mod package;
 pub mod resource_uri;
 pub mod setup;
@@ -35,6 +43,11 @@ use std::ffi::{c_char, c_int};
 
 use serde::Deserialize;
 use variables::{Coupling, Version};
+
+/// The model this library exports: the one place the FMI layer (`fmi2`, `fmi3`) is bound to a
+/// model. Another model would be another `FmuModel` named here (one model per binary, as in the
+/// FMI Reference FMUs).
+pub type Exported = model::Model;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]

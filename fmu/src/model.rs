@@ -1,8 +1,12 @@
-//! The model behind the FMI layer: parameter and input values, the [`Simulation`] they drive,
-//! snapshots for rollback, and directional derivatives. Knows nothing of the C ABI.
+//! The bearing model behind the FMI layer: parameter and input values, the [`Simulation`] they
+//! drive, snapshots for rollback, and directional derivatives, offered to the layer as an
+//! [`FmuModel`] (the `impl` at the end of this file). Knows nothing of the C ABI or of the FMI
+//! state machine.
 //!
 //! Every value that enters, from a setter, a restored or a deserialised state, passes the same
 //! checks (`values`); a refused call changes nothing.
+
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 use tiltpad::config::BearingConfig;
@@ -10,10 +14,12 @@ use tiltpad::dynamics::{
     Inputs, Outputs, Rotor, RotorKind, Settings, SimError, SimState, Simulation, SpeedProfile, Tolerances,
 };
 
+use crate::model_interface::{FmuModel, ModelSnapshot, Notice, Resources, StateRole, StepStop, Variable};
+use crate::setup;
 use crate::values::{InputValues, Params, bad, check_value};
 use crate::variables::{
     Continuous, Coupling, Field, INTEGRATOR_TYPE, Input, MODEL_TYPE, Motion, Output, Param, RELATIVE_TOLERANCE_RANGE,
-    Setup, dependencies, integrator_kind, model_kind,
+    Setup, dependencies, integrator_kind, model_kind, table,
 };
 
 /// Everything that shapes the future of an instance (FMU state).
@@ -35,17 +41,6 @@ pub struct Snapshot {
     pub pending: bool,
     /// Simulation time the speed ramp starts from (when the inputs were applied).
     pub speed_from: f64,
-}
-
-/// Why a step did not complete.
-#[derive(Debug, Clone, PartialEq)]
-pub enum StepStop {
-    /// Bad input: nothing was integrated.
-    Input(String),
-    /// The physics left its valid range; the model keeps the state at `time` (simulation time).
-    Stopped { time: f64, reason: String },
-    /// The step's work bound was reached at `time`, where the (valid) state is kept.
-    WorkLimit { time: f64, reason: String },
 }
 
 pub struct Model {
@@ -753,6 +748,258 @@ impl Model {
         let j = self.exchanging()?.continuous_jacobian().map_err(|e| e.to_string())?;
         let n = j.nrows();
         Ok((0..n).flat_map(|a| (0..n).map(move |b| (a, b))).map(|ab| j[ab]).collect())
+    }
+}
+
+/// The bearing model as the FMI layer sees it: mostly the methods above, plus what the layer
+/// must not know (the resources' bearing file, the initialisation's equilibrium and
+/// plausibility warnings, the film-limit event, the one interpolated input).
+impl FmuModel for Model {
+    type Field = Field;
+    type Snapshot = Snapshot;
+    const TOLERANCE_RANGE: (f64, f64) = RELATIVE_TOLERANCE_RANGE;
+    const TOLERANCE_NAME: &'static str = "relative_tolerance";
+    const TERMINAL_EVENT: &'static str = "the film limit";
+
+    fn load(resources: &Path) -> Result<Resources<Self>, String> {
+        let (setup, cfg, text) = setup::load(resources).map_err(|e| format!("bad resources: {e}"))?;
+        if setup.rerun && !cfg!(feature = "rerun") {
+            return Err("the resources declare rerun_target but this binary was built without the rerun feature".into());
+        }
+        let guid = setup::guid(&setup, &text);
+        let exchange_refusal = (!setup.model_exchange).then(|| {
+            match setup.coupling {
+                Coupling::Bearing => "a bearing FMU's journal is the host's input, not a state",
+                Coupling::Journal => "its pads have inertia or mass (rate states)",
+            }
+            .to_string()
+        });
+        Ok(Resources { version: setup.version, guid, exchange_refusal, model: Model::new(setup, cfg) })
+    }
+
+    fn set_exchange(&mut self, exchange: bool) {
+        self.exchange = exchange;
+    }
+
+    fn summary(&self) -> String {
+        format!("{} coupling, {} pads", self.setup.coupling.name(), self.setup.pads)
+    }
+
+    fn variables(&self) -> Vec<Variable<Field>> {
+        table(&self.setup)
+    }
+
+    fn reset(&mut self) {
+        Model::reset(self)
+    }
+
+    fn enter_initialization(&mut self, tolerance: Option<f64>) {
+        self.host_tolerance = tolerance;
+        self.discard_simulation();
+    }
+
+    fn exit_initialization(&mut self, func: &str) -> Result<Vec<Notice>, String> {
+        let journal_fmu = self.setup.coupling == Coupling::Journal;
+        let (unbalance, journal_mass, speed) = (self.params.unbalance, self.params.journal_mass, self.inputs.speed);
+        let sim = self.simulation()?;
+        let eq = sim.equilibrium();
+        let msg = format!(
+            "initialised at the static equilibrium: journal at ({:.4e}, {:.4e}) m, attitude {:.2} deg, {} iterations",
+            eq.x,
+            eq.y,
+            eq.attitude_angle().to_degrees(),
+            eq.iterations
+        );
+        // The CLI's plausibility warnings, with the parameters the host set (viscosity,
+        // unbalance on the journal mass): values the model runs with but no bearing has.
+        let mut implausible = tiltpad::plausibility::check(sim.bearing(), Some(eq));
+        // The tabulated model's tables: their cost and the error bound they state.
+        let tables = sim.tabulation_report();
+        if journal_fmu {
+            implausible.extend(tiltpad::plausibility::unbalance("unbalance", unbalance, journal_mass, speed));
+        }
+        self.started = true;
+        let mut notices = vec![Notice::Event(msg)];
+        if let Some(r) = tables {
+            notices.push(Notice::Event(format!("{func}: {r}")));
+        }
+        notices.extend(implausible.iter().map(|w| Notice::Warning(format!("{func}: implausible input: {w}"))));
+        Ok(notices)
+    }
+
+    fn terminate(&mut self, func: &str) -> Vec<Notice> {
+        // How the tabulated model's tables held in this run (its checks against exact solves).
+        self.tabulation_report().map(|r| Notice::Event(format!("{func}: {r}"))).into_iter().collect()
+    }
+
+    fn flush(&self) {
+        self.flush_stream();
+    }
+
+    fn get(&mut self, fields: &[(Field, usize)], out: &mut [f64]) -> Result<(), String> {
+        self.get_many(fields, out)
+    }
+
+    fn set(&mut self, values: &[(Field, &str, f64)]) -> Result<(), String> {
+        self.set_values(values)
+    }
+
+    fn get_string(&self, _field: Field) -> String {
+        // The one String variable.
+        self.rerun_target.clone()
+    }
+
+    fn check_string(&self, _field: Field, name: &str, value: &str) -> Result<(), String> {
+        #[cfg(feature = "rerun")]
+        if !value.is_empty() {
+            tiltpad::rerun::Target::parse_named(name, value).map_err(|e| e.to_string())?;
+        }
+        #[cfg(not(feature = "rerun"))]
+        let _ = (name, value);
+        Ok(())
+    }
+
+    fn set_string(&mut self, field: Field, name: &str, value: &str) -> Result<(), String> {
+        Model::set_string(self, field, name, value)
+    }
+
+    /// Only the speed, order 1 (the speed ramps over the step).
+    fn check_input_derivative(&self, field: Field, name: &str, order: i32) -> Result<(), String> {
+        if field != Field::Input(Input::Speed) {
+            return Err(format!("{name}: only the speed input can be interpolated"));
+        }
+        if order != 1 {
+            return Err(format!("order {order}: only first derivatives are used"));
+        }
+        Ok(())
+    }
+
+    fn set_input_derivatives(&mut self, derivatives: &[(Field, f64)]) -> Result<(), String> {
+        // All are the speed's (checked): the last one given holds.
+        match derivatives.last() {
+            Some(&(_, rate)) => self.set_speed_rate(rate),
+            None => Ok(()),
+        }
+    }
+
+    fn dependencies(&self, output: Field) -> Vec<Field> {
+        match output {
+            Field::Output(o) => dependencies(&self.setup, o).into_iter().map(Field::Input).collect(),
+            _ => vec![],
+        }
+    }
+
+    fn derivative(&mut self, unknown: Field, element: usize, known: Field) -> Result<f64, String> {
+        match (unknown, known) {
+            (Field::Output(o), Field::Input(i)) => Model::derivative(self, o, element, i),
+            _ => Err(format!("{unknown:?} with respect to {known:?} is not a derivative of an output by an input")),
+        }
+    }
+
+    fn time(&self) -> f64 {
+        Model::time(self)
+    }
+
+    fn step(&mut self, h: f64) -> Result<(), StepStop> {
+        Model::step(self, h)
+    }
+
+    fn update(&mut self) -> Result<(), String> {
+        self.simulation().map(|_| ())
+    }
+
+    fn snapshot(&self, built: bool) -> Snapshot {
+        Model::snapshot(self, built)
+    }
+
+    fn check_snapshot(&self, snapshot: &Snapshot) -> Result<(), String> {
+        Model::check_snapshot(self, snapshot)
+    }
+
+    fn restore(&mut self, snapshot: &Snapshot, rebuild: bool) -> Result<(), String> {
+        Model::restore(self, snapshot, rebuild)
+    }
+
+    fn continuous_len(&self) -> usize {
+        crate::variables::continuous_len(self.setup.pads)
+    }
+
+    /// The film-limit margin.
+    fn event_indicator_count(&self) -> usize {
+        1
+    }
+
+    fn state_entries(&self, v: &Variable<Field>) -> Option<(StateRole, Vec<usize>)> {
+        let pads = self.setup.pads;
+        let (role, c) = match v.field {
+            Field::Derivative(c) => (StateRole::Derivative, c),
+            Field::Output(o) => (StateRole::State, Continuous::of_output(o)?),
+            _ => return None,
+        };
+        let entries = match v.element {
+            Some(p) => vec![c.index(p, pads)],
+            None if c.per_pad() => (0..pads).map(|p| c.index(p, pads)).collect(),
+            None => vec![c.index(0, pads)],
+        };
+        Some((role, entries))
+    }
+
+    fn continuous_names(&self) -> Vec<String> {
+        Model::continuous_names(self)
+    }
+
+    fn event_indicator_names(&self) -> Vec<String> {
+        vec!["film_limit_margin".into()]
+    }
+
+    fn continuous_states(&mut self) -> Result<Vec<f64>, String> {
+        Model::continuous_states(self)
+    }
+
+    fn continuous_derivatives(&mut self) -> Result<Vec<f64>, String> {
+        Model::continuous_derivatives(self)
+    }
+
+    fn continuous_nominals(&mut self) -> Result<Vec<f64>, String> {
+        Model::continuous_nominals(self)
+    }
+
+    fn event_indicators(&mut self) -> Result<Vec<f64>, String> {
+        self.film_limit_margin().map(|m| vec![m])
+    }
+
+    fn set_continuous_states(&mut self, time: f64, x: &[f64]) -> Result<(), String> {
+        Model::set_continuous_states(self, time, x)
+    }
+
+    fn set_time(&mut self, time: f64) -> Result<(), String> {
+        Model::set_time(self, time)
+    }
+
+    fn continuous_jacobian(&mut self) -> Result<Vec<f64>, String> {
+        Model::continuous_jacobian(self)
+    }
+
+    /// The film limit: the margin at or below 0.
+    fn terminal_event(&mut self, time: f64) -> Result<Option<String>, String> {
+        let margin = self.film_limit_margin()?;
+        if !(margin <= 0.0) {
+            return Ok(None);
+        }
+        let limit = self.params.min_film_fraction;
+        Ok(Some(format!(
+            "the minimum film fell below its limit of {limit} of the pad clearance at t = {time} s (film_limit_margin = {margin:e} m): the simulation ends (terminateSimulation); the state is that of the event"
+        )))
+    }
+}
+
+impl ModelSnapshot for Snapshot {
+    fn time(&self) -> Option<f64> {
+        self.state.as_ref().map(|s| s.time)
+    }
+
+    fn started(&self) -> bool {
+        self.started
     }
 }
 

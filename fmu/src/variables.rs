@@ -11,6 +11,9 @@
 use serde::{Deserialize, Serialize};
 use tiltpad::dynamics::{IntegratorKind, ModelKind};
 
+// The vocabulary the FMI layer shares with its models (see `model_interface`).
+pub use crate::model_interface::{Accessor, Causality, Enumeration, Type, Version};
+
 /// Which half of the model the FMU owns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -26,47 +29,6 @@ impl Coupling {
         match self {
             Coupling::Journal => "journal",
             Coupling::Bearing => "bearing",
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Version {
-    #[serde(rename = "2")]
-    Fmi2,
-    #[serde(rename = "3")]
-    Fmi3,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    Independent,
-    Parameter,
-    Input,
-    Output,
-    /// Model Exchange only: state derivatives and the event indicator's variable.
-    Local,
-}
-
-/// An enumeration type: its name in TypeDefinitions and its items `(value, name, description)`.
-#[derive(Debug, PartialEq, Eq)]
-pub struct Enumeration {
-    pub name: &'static str,
-    pub items: &'static [(i64, &'static str, &'static str)],
-}
-
-impl Enumeration {
-    /// The item of `value`, if any.
-    pub fn item(&self, value: i64) -> Option<&'static str> {
-        self.items.iter().find(|i| i.0 == value).map(|i| i.1)
-    }
-
-    /// "1 (nonlinear), 2 (KC), 3 (synchronous) or 4 (tabulated)".
-    pub fn allowed(&self) -> String {
-        let parts: Vec<String> = self.items.iter().map(|(v, n, _)| format!("{v} ({n})")).collect();
-        match parts.split_last() {
-            Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
-            _ => parts.join(""),
         }
     }
 }
@@ -135,44 +97,6 @@ pub fn model_kind(value: i64) -> Option<ModelKind> {
 /// The core integrator of an item of [`INTEGRATOR_TYPE`].
 pub fn integrator_kind(value: i64) -> Option<IntegratorKind> {
     IntegratorKind::ALL.into_iter().find(|&k| integrator_item(k).0 == value)
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Type {
-    /// Real (FMI 2) / Float64 (FMI 3).
-    Float,
-    /// Integer (FMI 2) / Int32 (FMI 3).
-    Int,
-    /// Enumeration: Integer accessors in FMI 2, Int64 accessors in FMI 3.
-    Enum(&'static Enumeration),
-    /// String (both).
-    Str,
-}
-
-/// The get/set functions a host reads and writes a variable with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Accessor {
-    /// fmi2GetReal / fmi3GetFloat64.
-    Float,
-    /// fmi2GetInteger / fmi3GetInt32.
-    Integer,
-    /// fmi3GetInt64 (FMI 3 Enumerations).
-    Int64,
-    /// fmi2GetString / fmi3GetString.
-    Str,
-}
-
-impl Type {
-    /// The accessor of this type in FMI `version` (FMI 2 reads Enumerations as Integer, FMI 3
-    /// as Int64).
-    pub fn accessor(self, version: Version) -> Accessor {
-        match (self, version) {
-            (Type::Float, _) => Accessor::Float,
-            (Type::Int, _) | (Type::Enum(_), Version::Fmi2) => Accessor::Integer,
-            (Type::Enum(_), Version::Fmi3) => Accessor::Int64,
-            (Type::Str, _) => Accessor::Str,
-        }
-    }
 }
 
 /// x or y in the bearing frame.
@@ -364,33 +288,9 @@ impl Field {
     }
 }
 
-/// One model variable: a scalar, or (FMI 3) an array over the pads.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Variable {
-    pub name: String,
-    pub vr: u32,
-    pub field: Field,
-    /// The pad of an FMI 2 per-pad scalar (0-based).
-    pub pad: Option<usize>,
-    /// Number of values: 1, or the number of pads for an FMI 3 array.
-    pub count: usize,
-    pub ty: Type,
-    pub causality: Causality,
-    pub start: Option<f64>,
-    /// Declared bounds (inclusive), written to the XML and checked by the setters.
-    pub min: Option<f64>,
-    pub max: Option<f64>,
-    pub unit: Option<&'static str>,
-    pub display_unit: Option<&'static str>,
-    pub description: String,
-}
-
-impl Variable {
-    /// Per-pad field (an array in FMI 3).
-    pub fn per_pad(&self) -> bool {
-        self.field.per_pad()
-    }
-}
+/// One variable of the bearing FMU: a scalar, or (FMI 3) an array over the pads (`element`: the
+/// pad of an FMI 2 per-pad scalar).
+pub type Variable = crate::model_interface::Variable<Field>;
 
 /// What the table depends on: fixed when the FMU is packaged.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -903,13 +803,13 @@ pub fn table(setup: &Setup) -> Vec<Variable> {
     let fmi3 = setup.version == Version::Fmi3;
     let mut out: Vec<Variable> = Vec::new();
     for r in rows(setup) {
-        let mut push = |name: String, pad: Option<usize>, count: usize, description: String| {
+        let mut push = |name: String, element: Option<usize>, count: usize, description: String| {
             let vr = out.len() as u32 + if fmi3 { 0 } else { 1 };
             out.push(Variable {
                 name,
                 vr,
                 field: r.field,
-                pad,
+                element,
                 count,
                 ty: r.ty,
                 causality: r.field.causality(),
