@@ -111,7 +111,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: an instance pointer from fmi2Instantiate, freed once (the contract above).
-        unsafe { Box::from_raw(c as *mut Instance) }.free();
+        (*unsafe { Box::from_raw(c as *mut Instance) }).free();
     }));
 }
 

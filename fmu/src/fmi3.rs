@@ -177,7 +177,7 @@ pub unsafe extern "C" fn fmi3FreeInstance(inst: Inst) {
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: an instance from fmi3InstantiateCoSimulation, freed once (the contract above).
-        unsafe { Box::from_raw(inst as *mut Instance) }.free();
+        (*unsafe { Box::from_raw(inst as *mut Instance) }).free();
     }));
 }
 

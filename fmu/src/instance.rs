@@ -188,7 +188,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// FreeInstance: the model flushes what it writes outside, then everything is dropped.
-    pub fn free(self: Box<Self>) {
+    pub fn free(self) {
         self.model.flush();
     }
 
