@@ -4,8 +4,7 @@
 //! host library that writes modelDescription.xml.
 //!
 //! The table is code (`variables.rs`: the rows, value references, ranges; `setup.rs`: the setup the
-//! rows are made from and the GUID; `model_interface.rs`: the variable and type definitions the
-//! rows are made of), so the hash is over those three files' bytes, computed at
+//! rows are made from and the GUID), so the hash is over those two files' bytes, computed at
 //! compile time (FNV-1a, 64 bit: a check against stale or mixed builds, not against forgery). Two
 //! binaries with the same stamp generate the same table, the same value references and the same
 //! GUID for every bearing file.
@@ -31,8 +30,7 @@ const fn fnv1a(mut hash: u64, bytes: &[u8]) -> u64 {
 /// The hash of the table's source.
 pub const TABLE_HASH: u64 = {
     let h = fnv1a(0xcbf2_9ce4_8422_2325, include_bytes!("variables.rs"));
-    let h = fnv1a(h, include_bytes!("setup.rs"));
-    fnv1a(h, include_bytes!("model_interface.rs"))
+    fnv1a(h, include_bytes!("setup.rs"))
 };
 
 const fn stamp() -> [u8; STAMP_LEN] {
