@@ -1,13 +1,15 @@
 //! modelDescription.xml (FMI 2.0 and 3.0) and documentation/index.html, generated from the
-//! variable table.
+//! variable table. ModelVariables and ModelStructure ([`variables_xml`]) are made from what a
+//! model exposes through [`FmuModel`] alone (its table, dependencies and states), the same the
+//! getters and setters use; the header, types, units and the documentation's text are the
+//! bearing's.
 
 use std::fmt::Write;
 
 use crate::logger::LOG_CATEGORIES;
-use crate::variables::{
-    Causality, Continuous, Coupling, Field, INTEGRATOR_TYPE, MODEL_TYPE, Setup, Type, UNITS, Variable, Version,
-    dependencies, table,
-};
+use crate::model::Model;
+use crate::model_interface::{FmuModel, StateRole, Variable};
+use crate::variables::{Causality, Coupling, INTEGRATOR_TYPE, MODEL_TYPE, Setup, Type, UNITS, Version};
 
 /// The modelIdentifier: the binary is `binaries/<platform>/tiltpad.so`.
 pub const MODEL_IDENTIFIER: &str = "tiltpad";
@@ -101,7 +103,7 @@ fn causality(c: Causality) -> &'static str {
 }
 
 /// causality, variability and initial attributes.
-fn kind_attributes(v: &Variable) -> String {
+fn kind_attributes<F>(v: &Variable<F>) -> String {
     let (var, init) = match v.causality {
         Causality::Independent => ("continuous", None),
         Causality::Parameter => ("fixed", Some("exact")),
@@ -115,7 +117,7 @@ fn kind_attributes(v: &Variable) -> String {
     s
 }
 
-fn type_attributes(v: &Variable) -> String {
+fn type_attributes<F>(v: &Variable<F>) -> String {
     let mut s = String::new();
     let integer = matches!(v.ty, Type::Int | Type::Enum(_));
     let text = |x: f64| if integer { format!("{}", x as i64) } else { num(x) };
@@ -153,22 +155,23 @@ fn type_names(t: Type) -> (&'static str, &'static str) {
     }
 }
 
-/// The state a derivative belongs to, as its `derivative` attribute names it: the 1-based
-/// index of its ScalarVariable (FMI 2), its value reference (FMI 3).
-fn state_reference(setup: &Setup, vars: &[Variable], c: Continuous, pad: Option<usize>) -> usize {
+/// The state a derivative (of state-vector entries `entries`) belongs to, as its `derivative`
+/// attribute names it: the 1-based index of its ScalarVariable (FMI 2), its value reference
+/// (FMI 3).
+fn state_reference<M: FmuModel>(model: &M, version: Version, vars: &[Variable<M::Field>], entries: &[usize]) -> usize {
     let i = vars
         .iter()
-        .position(|w| w.field == Field::Output(c.output()) && w.element == pad)
-        .expect("every state is an output of the table");
-    match setup.version {
+        .position(|w| model.state_entries(w).is_some_and(|(r, e)| r == StateRole::State && e == entries))
+        .expect("every state is a variable of the table");
+    match version {
         Version::Fmi2 => i + 1,
         Version::Fmi3 => vars[i].vr as usize,
     }
 }
 
-/// The generated modelDescription.xml.
-pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> String {
-    let vars = table(setup);
+/// The generated modelDescription.xml of the bearing model `model` (at its start values).
+pub fn model_description(model: &Model, guid: &str, bearing_name: &str) -> String {
+    let setup = &model.setup;
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let tool = format!("tiltpad {}", env!("CARGO_PKG_VERSION"));
     let name = escape(&model_name(setup, bearing_name));
@@ -217,15 +220,25 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
         num(DEFAULT_STOP),
         num(DEFAULT_STEP)
     );
+    variables_xml(model, setup.version, &mut out);
+    out.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
+    out
+}
+
+/// ModelVariables and ModelStructure (without its closing tag) of `model`: its variable table,
+/// the states its derivatives belong to, the inputs its outputs depend on, its event
+/// indicators.
+pub fn variables_xml<M: FmuModel>(model: &M, version: Version, out: &mut String) {
+    let vars = model.variables();
     out.push_str("  <ModelVariables>\n");
     for v in &vars {
         let kind = kind_attributes(v);
         let d = escape(&v.description);
         let mut t = type_attributes(v);
-        if let Field::Derivative(c) = v.field {
-            let _ = write!(t, " derivative=\"{}\"", state_reference(setup, &vars, c, v.element));
+        if let Some((StateRole::Derivative, entries)) = model.state_entries(v) {
+            let _ = write!(t, " derivative=\"{}\"", state_reference(model, version, &vars, &entries));
         }
-        match setup.version {
+        match version {
             Version::Fmi2 if v.ty == Type::Str => {
                 let _ = writeln!(
                     out,
@@ -258,7 +271,7 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
                     escape(&v.name),
                     v.vr
                 );
-                if v.field.per_pad() {
+                if v.array {
                     let _ = writeln!(out, "{head}>\n      <Dimension start=\"{}\"/>\n    </{ty}>", v.count);
                 } else {
                     let _ = writeln!(out, "{head}/>");
@@ -267,23 +280,24 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
         }
     }
     out.push_str("  </ModelVariables>\n  <ModelStructure>\n");
-    let outputs: Vec<(usize, &Variable)> =
+    let outputs: Vec<(usize, &Variable<M::Field>)> =
         vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
     // In the order of the host's state vector (the table's).
-    let derivatives: Vec<(usize, &Variable)> =
-        vars.iter().enumerate().filter(|(_, v)| matches!(v.field, Field::Derivative(_))).collect();
-    let deps_of = |v: &Variable| -> Vec<String> {
-        let d = match v.field {
-            Field::Output(o) => dependencies(setup, o),
-            _ => vec![],
-        };
+    let derivatives: Vec<(usize, &Variable<M::Field>)> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| matches!(model.state_entries(v), Some((StateRole::Derivative, _))))
+        .collect();
+    let deps_of = |v: &Variable<M::Field>| -> Vec<String> {
+        let d = model.dependencies(v.field);
         vars.iter()
             .enumerate()
-            .filter(|(_, w)| matches!(w.field, Field::Input(i) if d.contains(&i)))
-            .map(|(i, w)| if setup.version == Version::Fmi2 { (i + 1).to_string() } else { w.vr.to_string() })
+            .filter(|(_, w)| w.causality == Causality::Input && d.contains(&w.field))
+            .map(|(i, w)| if version == Version::Fmi2 { (i + 1).to_string() } else { w.vr.to_string() })
             .collect()
     };
-    match setup.version {
+    let indicators = model.event_indicator_names();
+    match version {
         Version::Fmi2 => {
             out.push_str("    <Outputs>\n");
             for (i, v) in &outputs {
@@ -327,18 +341,17 @@ pub fn model_description(setup: &Setup, guid: &str, bearing_name: &str) -> Strin
             for (_, v) in outputs.iter().chain(&derivatives) {
                 let _ = writeln!(out, "    <InitialUnknown valueReference=\"{}\"/>", v.vr);
             }
-            for v in vars.iter().filter(|v| v.field == Field::FilmLimitMargin) {
+            for v in vars.iter().filter(|v| indicators.contains(&v.name)) {
                 let _ = writeln!(out, "    <EventIndicator valueReference=\"{}\"/>", v.vr);
             }
         }
     }
-    out.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
-    out
 }
 
 /// documentation/index.html: the variables and the assumptions a user must know.
-pub fn documentation(setup: &Setup, guid: &str, bearing_name: &str) -> String {
-    let vars = table(setup);
+pub fn documentation(model: &Model, guid: &str, bearing_name: &str) -> String {
+    let setup = &model.setup;
+    let vars = model.variables();
     let mut h = String::new();
     let title = escape(&model_name(setup, bearing_name));
     let version = if setup.version == Version::Fmi2 { "2.0" } else { "3.0" };

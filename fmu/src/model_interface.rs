@@ -109,6 +109,8 @@ pub struct Variable<F> {
     pub element: Option<usize>,
     /// Number of values: 1, or the length of an FMI 3 array.
     pub count: usize,
+    /// An FMI 3 array (of `count` values, which may be 1).
+    pub array: bool,
     pub ty: Type,
     pub causality: Causality,
     pub start: Option<f64>,

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::description::{MODEL_IDENTIFIER, documentation, model_description};
+use crate::model::Model;
 use crate::setup::{BEARING_FILE, SETUP_FILE, guid, setup_for};
 use crate::table_stamp;
 use crate::variables::{Coupling, Version};
@@ -195,7 +196,9 @@ pub fn entries(
     let id = guid(&setup, config_text);
     let cfg = tiltpad::config::BearingConfig::from_json(config_text).map_err(|e| e.to_string())?;
     let name = cfg.name.clone().unwrap_or_else(|| "bearing".into());
-    let mut files = vec![("modelDescription.xml".to_string(), model_description(&setup, &id, &name).into_bytes())];
+    // The description is made from the model as the binary's instances expose it.
+    let model = Model::new(setup.clone(), cfg);
+    let mut files = vec![("modelDescription.xml".to_string(), model_description(&model, &id, &name).into_bytes())];
     for (platform, library) in libraries {
         let folder = platform.folder(version)?;
         files.push((format!("binaries/{folder}/{MODEL_IDENTIFIER}.{}", platform.extension()), library.clone()));
@@ -203,7 +206,7 @@ pub fn entries(
     files.extend([
         (format!("resources/{BEARING_FILE}"), config_text.as_bytes().to_vec()),
         (format!("resources/{SETUP_FILE}"), serde_json::to_vec_pretty(&setup).expect("serialisable")),
-        ("documentation/index.html".into(), documentation(&setup, &id, &name).into_bytes()),
+        ("documentation/index.html".into(), documentation(&model, &id, &name).into_bytes()),
     ]);
     Ok(files)
 }

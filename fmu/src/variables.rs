@@ -804,6 +804,7 @@ pub fn table(setup: &Setup) -> Vec<Variable> {
     let mut out: Vec<Variable> = Vec::new();
     for r in rows(setup) {
         let mut push = |name: String, element: Option<usize>, count: usize, description: String| {
+            let array = fmi3 && r.field.per_pad();
             let vr = out.len() as u32 + if fmi3 { 0 } else { 1 };
             out.push(Variable {
                 name,
@@ -811,6 +812,7 @@ pub fn table(setup: &Setup) -> Vec<Variable> {
                 field: r.field,
                 element,
                 count,
+                array,
                 ty: r.ty,
                 causality: r.field.causality(),
                 start: r.start,

@@ -124,6 +124,7 @@ impl FmuModel for Oscillator {
                 field,
                 element: None,
                 count: 1,
+                array: false,
                 ty,
                 causality,
                 start: None,
@@ -461,4 +462,19 @@ fn model_exchange_of_the_oscillator_through_the_shared_state_machine() {
     // A count that is not the model's is refused by the layer.
     assert!(inst.get_continuous("fmi3GetContinuousStates", crate::exchange::Quantity::States, 3).is_err());
     assert_eq!(last(&log), "fmi3GetContinuousStates: 3 continuous states; this FMU has 2");
+}
+
+#[test]
+fn the_oscillators_model_variables_and_structure_come_from_the_same_generator() {
+    let model = Oscillator::load(Path::new("fmi3")).unwrap().model;
+    let mut xml = String::new();
+    crate::description::variables_xml(&model, Version::Fmi3, &mut xml);
+    // der(x) (vr 7) is the derivative of x (vr 5); the outputs x and v, then the derivatives.
+    assert!(xml.contains("<Float64 name=\"der(x)\" valueReference=\"7\" causality=\"local\""), "{xml}");
+    assert!(xml.contains(" derivative=\"5\"/>"), "{xml}");
+    let structure = &xml[xml.find("<ModelStructure>").unwrap()..];
+    assert_eq!(
+        structure,
+        "<ModelStructure>\n    <Output valueReference=\"5\" dependencies=\"\" dependenciesKind=\"\"/>\n    <Output valueReference=\"6\" dependencies=\"\" dependenciesKind=\"\"/>\n    <ContinuousStateDerivative valueReference=\"7\"/>\n    <ContinuousStateDerivative valueReference=\"8\"/>\n    <InitialUnknown valueReference=\"5\"/>\n    <InitialUnknown valueReference=\"6\"/>\n    <InitialUnknown valueReference=\"7\"/>\n    <InitialUnknown valueReference=\"8\"/>\n"
+    );
 }
