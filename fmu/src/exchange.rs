@@ -87,9 +87,8 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
-    /// CompletedIntegratorStep: past a terminal event the host is asked to terminate (the
-    /// bearing evaluates nothing for it: its margin is the geometry's minimum film, no film
-    /// solve).
+    /// CompletedIntegratorStep: past a terminal event the host is asked to terminate (the model
+    /// should answer it cheaply: completedIntegratorStepNotNeeded).
     pub fn completed_integrator_step(&mut self, func: &str) -> Result<DiscreteUpdate, Status> {
         if !self.exchange_allowed(func, &[Phase::ContinuousTime]) {
             return Err(Status::Error);

@@ -1,5 +1,5 @@
-//! The FMI 3.0 C ABI: all 75 functions of fmi3Functions.h. Co-simulation and (journal FMUs with
-//! massless pads) Model Exchange are implemented; Scheduled Execution, clocks, configuration
+//! The FMI 3.0 C ABI: all 75 functions of fmi3Functions.h. Co-simulation and (where the model
+//! has it) Model Exchange are implemented; Scheduled Execution, clocks, configuration
 //! mode and co-simulation's event mode log why they are not available and return fmi3Error
 //! (they are declared absent in modelDescription.xml).
 //!

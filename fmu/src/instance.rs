@@ -530,8 +530,8 @@ impl<M: FmuModel> Instance<M> {
         Status::Ok
     }
 
-    /// FMI 2 input derivatives, the orders and inputs the model takes (the bearing: order 1 of
-    /// its one interpolated input). Allowed where inputs are set (FMI 2.0.4 section 4.2.4:
+    /// FMI 2 input derivatives, of the inputs and orders the model takes
+    /// ([`FmuModel::check_input_derivative`]). Allowed where inputs are set (FMI 2.0.4 section 4.2.4:
     /// Instantiated too).
     pub fn set_input_derivatives(&mut self, func: &str, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
         if !self.allowed(func, Self::SET_PHASES) {

@@ -98,7 +98,7 @@ impl Model {
     }
 
     /// Back to the start values (FMI Reset).
-    pub fn reset(&mut self) {
+    fn reset(&mut self) {
         let exchange = self.exchange;
         *self = Model::new(self.setup.clone(), self.config.clone());
         self.exchange = exchange;
@@ -268,7 +268,7 @@ impl Model {
     }
 
     /// Set a string parameter (only `rerun_target`); checked when the simulation is built.
-    pub fn set_string(&mut self, field: Field, name: &str, value: &str) -> Result<(), String> {
+    fn set_string(&mut self, field: Field, name: &str, value: &str) -> Result<(), String> {
         match field {
             Field::Param(Param::RerunTarget) => {
                 #[cfg(feature = "rerun")]
@@ -402,7 +402,7 @@ impl Model {
     }
 
     /// Advance `h` seconds of simulation time.
-    pub fn step(&mut self, h: f64) -> Result<(), StepStop> {
+    fn step(&mut self, h: f64) -> Result<(), StepStop> {
         self.jacobian = None;
         self.derivatives = None;
         if self.sim.is_none() {
@@ -456,13 +456,13 @@ impl Model {
     }
 
     /// Simulation time [s] (0 at initialisation).
-    pub fn time(&self) -> f64 {
+    fn time(&self) -> f64 {
         self.sim.as_ref().map_or(0.0, |s| s.state().time)
     }
 
     /// What shapes the future: with `with_simulation`, the simulation's state too (when it
     /// exists); without, the values it is built from (an instance before initialisation).
-    pub fn snapshot(&self, with_simulation: bool) -> Snapshot {
+    fn snapshot(&self, with_simulation: bool) -> Snapshot {
         let sim = self.sim.as_ref().filter(|_| with_simulation);
         let speed_from = match sim.map(|s| &s.inputs().speed) {
             Some(SpeedProfile::Ramp { time, .. }) => *time,
@@ -481,7 +481,7 @@ impl Model {
     }
 
     /// Every value of a snapshot that came from outside valid for this FMU.
-    pub fn check_snapshot(&self, snap: &Snapshot) -> Result<(), String> {
+    fn check_snapshot(&self, snap: &Snapshot) -> Result<(), String> {
         snap.params.validate(&self.setup)?;
         snap.inputs.validate(&self.setup)?;
         let (lo, hi) = RELATIVE_TOLERANCE_RANGE;
@@ -520,7 +520,7 @@ impl Model {
     /// anew from the snapshot's parameters first, so that nothing of the current one (after an
     /// error, say) survives; otherwise only when the parameters or tolerance differ. On failure
     /// the model is left as it was.
-    pub fn restore(&mut self, snap: &Snapshot, rebuild: bool) -> Result<(), String> {
+    fn restore(&mut self, snap: &Snapshot, rebuild: bool) -> Result<(), String> {
         self.check_snapshot(snap)?;
         let Some(state) = &snap.state else {
             // A state saved before anything was built: the values the simulation is built from.
@@ -582,7 +582,7 @@ impl Model {
     /// the journal from the core's linearisation; other direct dependencies by central
     /// differences; pairs without a direct dependency are 0. The simulation is restored exactly
     /// afterwards on every path (a derivative query must not change the future).
-    pub fn derivative(&mut self, unknown: Output, pad: usize, known: Input) -> Result<f64, String> {
+    fn derivative(&mut self, unknown: Output, pad: usize, known: Input) -> Result<f64, String> {
         if !dependencies(&self.setup, unknown).contains(&known) {
             return Ok(0.0);
         }
@@ -667,7 +667,7 @@ impl Model {
     }
 
     /// `dx/dt` at the current time, state and inputs.
-    pub fn continuous_derivatives(&mut self) -> Result<Vec<f64>, String> {
+    fn continuous_derivatives(&mut self) -> Result<Vec<f64>, String> {
         let exchange = self.exchange;
         self.evaluable()?;
         if let Some(d) = &self.derivatives {
@@ -682,16 +682,16 @@ impl Model {
         Ok(d)
     }
 
-    pub fn continuous_states(&mut self) -> Result<Vec<f64>, String> {
+    fn continuous_states(&mut self) -> Result<Vec<f64>, String> {
         Ok(self.exchanging()?.continuous_states())
     }
 
-    pub fn continuous_nominals(&mut self) -> Result<Vec<f64>, String> {
+    fn continuous_nominals(&mut self) -> Result<Vec<f64>, String> {
         Ok(self.exchanging()?.continuous_nominals())
     }
 
     /// The names of the state vector's entries as the FMU names its variables.
-    pub fn continuous_names(&self) -> Vec<String> {
+    fn continuous_names(&self) -> Vec<String> {
         let pads = self.setup.pads;
         let mut names = vec![String::new(); crate::variables::continuous_len(pads)];
         let journal = ["journal_x", "journal_y", "journal_vx", "journal_vy"];
@@ -709,7 +709,7 @@ impl Model {
     }
 
     /// Take the host's state vector at model time `time` (nothing evaluated yet).
-    pub fn set_continuous_states(&mut self, time: f64, x: &[f64]) -> Result<(), String> {
+    fn set_continuous_states(&mut self, time: f64, x: &[f64]) -> Result<(), String> {
         let names = self.continuous_names();
         let sim = self.exchanging()?;
         let core_names = sim.continuous_names();
@@ -728,7 +728,7 @@ impl Model {
     }
 
     /// Set the model time alone.
-    pub fn set_time(&mut self, time: f64) -> Result<(), String> {
+    fn set_time(&mut self, time: f64) -> Result<(), String> {
         let sim = self.exchanging()?;
         if sim.state().time != time {
             sim.set_continuous_time(time).map_err(|e| e.to_string())?;
@@ -744,7 +744,7 @@ impl Model {
     }
 
     /// `∂(dx/dt)/∂x` at the current state, row-major.
-    pub fn continuous_jacobian(&mut self) -> Result<Vec<f64>, String> {
+    fn continuous_jacobian(&mut self) -> Result<Vec<f64>, String> {
         let j = self.exchanging()?.continuous_jacobian().map_err(|e| e.to_string())?;
         let n = j.nrows();
         Ok((0..n).flat_map(|a| (0..n).map(move |b| (a, b))).map(|ab| j[ab]).collect())
