@@ -21,6 +21,8 @@ use crate::resource_uri::{FMI2_ARGUMENT, resource_path};
 use crate::states;
 
 type Component = *mut c_void;
+type Vr = c_uint;
+
 /// This binary's instance: the shared layer over the model it exports ([`crate::Exported`]).
 type Instance = crate::instance::Instance<crate::Exported>;
 
@@ -31,7 +33,6 @@ type Instance = crate::instance::Instance<crate::Exported>;
 unsafe fn guarded(c: Component, func: &str, body: impl FnOnce(&mut Instance) -> Status) -> c_int {
     unsafe { guard::guarded(c, func, body) }
 }
-type Vr = c_uint;
 
 #[repr(C)]
 pub struct CallbackFunctions {

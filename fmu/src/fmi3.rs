@@ -22,6 +22,10 @@ use crate::resource_uri::{FMI3_ARGUMENT, resource_path};
 use crate::states;
 
 type Inst = *mut c_void;
+type Vr = u32;
+/// C `bool`: taken as a byte so that a host's non-0/1 value is not undefined behaviour.
+type Bool = u8;
+
 /// This binary's instance: the shared layer over the model it exports ([`crate::Exported`]).
 type Instance = crate::instance::Instance<crate::Exported>;
 
@@ -32,9 +36,6 @@ type Instance = crate::instance::Instance<crate::Exported>;
 unsafe fn guarded(inst: Inst, func: &str, body: impl FnOnce(&mut Instance) -> Status) -> c_int {
     unsafe { guard::guarded(inst, func, body) }
 }
-type Vr = u32;
-/// C `bool`: taken as a byte so that a host's non-0/1 value is not undefined behaviour.
-type Bool = u8;
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3GetVersion() -> *const c_char {
@@ -398,8 +399,7 @@ fn output_dependencies(i: &mut Instance, func: &str, vr: Vr) -> Result<Vec<Vr>, 
         return Err(i.error(&format!("{func}: {} is not an output", v.name)));
     }
     let deps = i.model.dependencies(v.field);
-    let is_dep = |w: &&crate::model_interface::Variable<_>| w.causality == Causality::Input && deps.contains(&w.field);
-    Ok(i.vars.iter().filter(is_dep).map(|w| w.vr).collect())
+    Ok(i.vars.iter().filter(|w| w.causality == Causality::Input && deps.contains(&w.field)).map(|w| w.vr).collect())
 }
 
 /// # Safety

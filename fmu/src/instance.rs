@@ -27,7 +27,8 @@ pub enum Phase {
     EventMode,
     /// Model Exchange: the host integrates the continuous states.
     ContinuousTime,
-    /// A step stopped early (the model left its valid range, or its work bound): state and outputs of the last good time.
+    /// A step stopped early (the model left its valid range, or reached its work bound): state
+    /// and outputs of the last good time.
     Discarded,
     Terminated,
     Error,
@@ -531,8 +532,8 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// FMI 2 input derivatives, of the inputs and orders the model takes
-    /// ([`FmuModel::check_input_derivative`]). Allowed where inputs are set (FMI 2.0.4 section 4.2.4:
-    /// Instantiated too).
+    /// ([`FmuModel::check_input_derivative`]). Allowed where inputs are set (FMI 2.0.4 section
+    /// 4.2.4: Instantiated too).
     pub fn set_input_derivatives(&mut self, func: &str, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
         if !self.allowed(func, Self::SET_PHASES) {
             return Status::Error;
