@@ -36,7 +36,7 @@ use nalgebra::Matrix4;
 
 use crate::error::SolveError;
 use crate::geometry::{Bearing, Cavitation, PadGeometry};
-use grid::{Basis, PadGrid};
+use grid::PadGrid;
 use lcp::{BandedCholesky, Stencil};
 
 /// Kinematics of the film boundaries of one pad (dimensional, bearing frame).
@@ -352,50 +352,8 @@ impl PadFilm {
                 ),
             });
         }
-        let (n, m) = (self.grid.n, self.grid.m);
-        let rpiv_cp = self.grid.rpiv / self.grid.cp;
-        let pm = self.grid.pad.preload;
-        // The film shape in terms of the raw basis (kept explicit so that h is exact at every point).
-        let hx = s.x / self.grid.cp;
-        let hy = s.y / self.grid.cp;
-        let hxi = s.pivot / self.grid.cp;
-        let hd = rpiv_cp * s.tilt;
-        let film = |bs: &Basis, k: usize| {
-            1.0 - pm * bs.cos_p[k] - hx * bs.cos_t[k] - hy * bs.sin_t[k] + hxi * bs.cos_p[k] - hd * bs.sin_p[k]
-        };
-        // The pad's intermittency from its nominal Reynolds number ρ Ω R Cp / μ at its mean
-        // viscosity (see [`crate::flow`]): independent of the film's shape.
-        let (gamma, _) =
-            self.grid.flow.intermittency(self.grid.flow.reynolds(self.grid.cp, omega / self.properties.visc_mean));
-        self.last.gamma = gamma;
-        for f in 0..=n {
-            self.last.h_face[f] = film(&self.grid.face, f);
-        }
-        // Conductances and, for the perturbations, their derivatives d(g h̄³)/dh̄ (computed once
-        // here: the turbulent flow factors cost two powers each). A viscosity ratio μ̄ divides the
-        // conductances and the local Reynolds number (Re ∝ Ω h / μ).
-        for f in 0..=n {
-            let h = self.last.h_face[f];
-            let mu = self.properties.visc_face[f];
-            let g = self.grid.flow.factors(h * self.grid.cp, omega / mu, gamma);
-            self.last.a_face[f] = g.gs * h * h * h / mu;
-            self.scratch.da_face[f] = (3.0 * g.gs * h * h + g.dgs_dh * self.grid.cp * h * h * h) / mu;
-        }
-        let (vx, vy) = (s.vx / self.grid.cp, s.vy / self.grid.cp);
-        let (vxi, vd) = (s.pivot_rate / self.grid.cp, rpiv_cp * s.tilt_rate);
-        for i in 0..n {
-            let h = film(&self.grid.node, i);
-            self.last.h_node[i] = h;
-            let mu = self.properties.visc_node[i];
-            let g = self.grid.flow.factors(h * self.grid.cp, omega / mu, gamma);
-            self.last.c_node[i] = g.gz * h * h * h / mu;
-            self.scratch.dc_node[i] = (3.0 * g.gz * h * h + g.dgz_dh * self.grid.cp * h * h * h) / mu;
-            let bs = &self.grid.node;
-            let hdot = -vx * bs.cos_t[i] - vy * bs.sin_t[i] + vxi * bs.cos_p[i] - vd * bs.sin_p[i];
-            self.last.rhs[i] =
-                -(6.0 * omega * (self.last.h_face[i + 1] - self.last.h_face[i]) / self.grid.dtheta + 12.0 * hdot);
-        }
-        self.last.omega = omega;
+        self.assemble(s, omega);
+        let m = self.grid.m;
 
         // A uniform film at rest (parallel to the journal, nothing squeezing): p = 0, and the
         // film is flooded (every gap between pads is full of supply oil). A small perturbation
@@ -489,6 +447,54 @@ impl PadFilm {
             }
         };
         self.last.solved = true;
+        let loads = self.loads_of_field(min_film);
+        self.last.last_loads = loads;
+        Ok(loads)
+    }
+
+    /// The discrete operator and load of state `s` at speed `omega`: the film at the faces and
+    /// nodes, the conductances (and their derivatives in h̄, for the perturbations) and the
+    /// right-hand side −(6 Ω ∂θh̄ + 12 ∂t h̄).
+    fn assemble(&mut self, s: &FilmState, omega: f64) {
+        let n = self.grid.n;
+        let k = self.pad_kinematics(s);
+        // The pad's intermittency from its nominal Reynolds number ρ Ω R Cp / μ at its mean
+        // viscosity (see [`crate::flow`]): independent of the film's shape.
+        let (gamma, _) =
+            self.grid.flow.intermittency(self.grid.flow.reynolds(self.grid.cp, omega / self.properties.visc_mean));
+        self.last.gamma = gamma;
+        let face = &self.grid.face;
+        for f in 0..=n {
+            self.last.h_face[f] = shape::thickness(k.a, k.b, face.cos_p[f], face.sin_p[f]);
+        }
+        // Conductances and, for the perturbations, their derivatives d(g h̄³)/dh̄ (computed once
+        // here: the turbulent flow factors cost two powers each). A viscosity ratio μ̄ divides the
+        // conductances and the local Reynolds number (Re ∝ Ω h / μ).
+        for f in 0..=n {
+            let h = self.last.h_face[f];
+            let mu = self.properties.visc_face[f];
+            let g = self.grid.flow.factors(h * self.grid.cp, omega / mu, gamma);
+            self.last.a_face[f] = g.gs * h * h * h / mu;
+            self.scratch.da_face[f] = (3.0 * g.gs * h * h + g.dgs_dh * self.grid.cp * h * h * h) / mu;
+        }
+        let node = &self.grid.node;
+        for i in 0..n {
+            let h = shape::thickness(k.a, k.b, node.cos_p[i], node.sin_p[i]);
+            self.last.h_node[i] = h;
+            let mu = self.properties.visc_node[i];
+            let g = self.grid.flow.factors(h * self.grid.cp, omega / mu, gamma);
+            self.last.c_node[i] = g.gz * h * h * h / mu;
+            self.scratch.dc_node[i] = (3.0 * g.gz * h * h + g.dgz_dh * self.grid.cp * h * h * h) / mu;
+            let hdot = shape::thickness_rate(k.a_dot, k.b_dot, node.cos_p[i], node.sin_p[i]);
+            self.last.rhs[i] =
+                -(6.0 * omega * (self.last.h_face[i + 1] - self.last.h_face[i]) / self.grid.dtheta + 12.0 * hdot);
+        }
+        self.last.omega = omega;
+    }
+
+    /// The loads of the field the last solve left (its path says where to integrate it).
+    fn loads_of_field(&mut self, min_film: f64) -> PadLoads {
+        let (n, m) = (self.grid.n, self.grid.m);
         let mut loads = match self.last.path {
             Path::Modal | Path::Capacitance => {
                 modal::axial_integral(m, &self.last.modes, &self.grid.zeta, &mut self.scratch.work_col);
@@ -507,8 +513,7 @@ impl PadFilm {
             // Anything above the cavitation pressure carries (or, on a flooded pad, pulls).
             _ => self.last.field.iter().any(|&p| p > -self.properties.flooded_margin),
         };
-        self.last.last_loads = loads;
-        Ok(loads)
+        loads
     }
 
     /// Swift–Stieber for a cavitated set too large for the capacitance correction: on the free

@@ -12,6 +12,20 @@ pub(crate) struct PadKinematics {
     pub b_dot: f64,
 }
 
+/// The film thickness h̄ = h / Cp = 1 − a cos φ − b sin φ at a point at angle φ from the pivot
+/// (given as cos φ, sin φ) for the pad-frame shape (a, b) of [`PadFilm::pad_kinematics`]: the one
+/// place the film's shape is written.
+#[inline]
+pub(crate) fn thickness(a: f64, b: f64, cos_phi: f64, sin_phi: f64) -> f64 {
+    1.0 - a * cos_phi - b * sin_phi
+}
+
+/// Its rate ∂h̄/∂t = −ȧ cos φ − ḃ sin φ.
+#[inline]
+pub(crate) fn thickness_rate(a_dot: f64, b_dot: f64, cos_phi: f64, sin_phi: f64) -> f64 {
+    -a_dot * cos_phi - b_dot * sin_phi
+}
+
 impl PadFilm {
     /// Film-thickness coefficients h̄(φ) = c0 − a cos φ − b sin φ of a state.
     fn film_shape(&self, s: &FilmState) -> (f64, f64, f64) {
