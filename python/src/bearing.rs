@@ -195,9 +195,10 @@ impl NativeBearing {
         let results = compute(py, move || {
             let mut model = BearingModel::new(bearing);
             let eq = equilibrium(&mut model, &op).map_err(solve_error)?;
-            Ok([(ModelKind::Synchronous, "synchronous"), (ModelKind::Kc, "kc")]
+            Ok([ModelKind::Synchronous, ModelKind::Kc]
                 .iter()
-                .map(|&(kind, name)| {
+                .map(|&kind| {
+                    let name = kind.name();
                     let all = modes(&model, &eq, &rotor, kind, rotor.cross_coupling);
                     (name, all, threshold(&model, &eq, &rotor, kind))
                 })

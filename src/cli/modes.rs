@@ -78,9 +78,10 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     let mut model = BearingModel::new(s.bearing);
     let eq = equilibrium(&mut model, &op)?;
     print_warnings(&plausibility::check(&model.bearing, Some(&eq)));
-    let results: Vec<ModelModes> = [(ModelKind::Synchronous, "synchronous"), (ModelKind::Kc, "kc")]
+    let results: Vec<ModelModes> = [ModelKind::Synchronous, ModelKind::Kc]
         .iter()
-        .map(|&(kind, name)| {
+        .map(|&kind| {
+            let name = kind.name();
             let all = modes(&model, &eq, &rotor, kind, rotor.cross_coupling);
             ModelModes {
                 model: name,
@@ -193,9 +194,10 @@ fn run_machine(a: &Args, m: tiltpad::config::machine::Machine) -> Result<(), Fai
     let rotor = &m.rotor;
     let q = rotor.cross_coupling;
     let results: Vec<ModelModes> = if models.len() == 1 {
-        [(ModelKind::Synchronous, "synchronous"), (ModelKind::Kc, "kc")]
+        [ModelKind::Synchronous, ModelKind::Kc]
             .iter()
-            .map(|&(kind, name)| {
+            .map(|&kind| {
+                let name = kind.name();
                 let all = modes(&models[0], &eq.bearings[0], rotor, kind, q);
                 ModelModes {
                     model: name,
@@ -208,7 +210,7 @@ fn run_machine(a: &Args, m: tiltpad::config::machine::Machine) -> Result<(), Fai
     } else {
         let all = machine_modes(rotor, &models, &eq, q);
         vec![ModelModes {
-            model: "synchronous",
+            model: ModelKind::Synchronous.name(),
             modes: all.iter().filter(|m| m.frequency > 0.0).map(describe).collect(),
             overdamped: all.iter().filter(|m| m.frequency == 0.0).count(),
             threshold_cross_coupling: machine_threshold(rotor, &models, &eq),

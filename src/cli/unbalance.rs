@@ -105,10 +105,11 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         )
         .into());
     }
-    let (kind, name) = match a.model {
-        LinearModel::Kc => (ModelKind::Kc, "kc"),
-        LinearModel::Synchronous => (ModelKind::Synchronous, "synchronous"),
+    let kind = match a.model {
+        LinearModel::Kc => ModelKind::Kc,
+        LinearModel::Synchronous => ModelKind::Synchronous,
     };
+    let name = kind.name();
     let mut rows = Vec::with_capacity(speeds.len());
     let mut warnings = Vec::new();
     let unbalance_field = if a.unbalance.is_some() { "--unbalance" } else { "rotor.unbalance" };
