@@ -82,9 +82,24 @@ pub struct SimState {
     /// has integrated beyond `time`.
     #[serde(default)]
     pub lookahead: Option<Box<StepMemory>>,
+    /// The error norm of the last accepted step, kept for the step-size control when a change
+    /// of the inputs (a host moving a bearing element's journal) drops `lookahead` and restarts
+    /// the integration: without it every restart halves the step (the PI controller's memory
+    /// would start over at a small error), and a bearing driven at 0.1 ms never reaches its
+    /// natural step. None while `lookahead` holds it, and before the first step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step_error: Option<f64>,
 }
 
 impl SimState {
+    /// Drop the integrator's memory (the inputs changed: the next step starts afresh from this
+    /// state), keeping its step control's error norm.
+    fn restart(&mut self) {
+        if let Some(m) = self.lookahead.take() {
+            self.step_error = Some(m.err_prev);
+        }
+    }
+
     /// The rotor model's own states: the disk's (Jeffcott rotor) or `rotor`.
     pub fn rotor_states(&self) -> &[f64] {
         match &self.disk {
@@ -636,6 +651,7 @@ impl Simulation {
             pads,
             next_step: 1e-5,
             lookahead: None,
+            step_error: None,
         };
         let dynamics = match kind {
             ModelKind::Nonlinear => {
@@ -742,7 +758,7 @@ impl Simulation {
         self.limits.check(&inputs)?;
         if inputs != self.inputs {
             self.inputs = inputs;
-            self.state.lookahead = None;
+            self.state.restart();
         }
         Ok(())
     }
@@ -765,7 +781,7 @@ impl Simulation {
         }
         if journal != self.state.journal {
             self.state.journal = journal;
-            self.state.lookahead = None;
+            self.state.restart();
         }
         Ok(())
     }
@@ -1419,7 +1435,12 @@ impl Simulation {
         let tol = self.settings.tolerances;
         let mut stats = Stats::default();
         let warm = self.rates.clone();
-        let mut at = Point { t: self.state.time, y: std::mem::take(&mut self.y), h: self.state.next_step };
+        let mut at = Point {
+            t: self.state.time,
+            y: std::mem::take(&mut self.y),
+            h: self.state.next_step,
+            error: self.state.step_error,
+        };
         let mut memory = self.state.lookahead.take();
         let mut ode = SystemOde::new(&mut self.system, &self.inputs, &warm);
         ode.deadline = self.deadline;
@@ -1434,9 +1455,10 @@ impl Simulation {
             }
             _ => None,
         };
-        let Point { t: time, y, h } = at;
+        let Point { t: time, y, h, error } = at;
         self.state.time = time;
         self.state.next_step = h;
+        self.state.step_error = error;
         self.y = y;
         match memory {
             Some(memory) => {
@@ -1445,6 +1467,7 @@ impl Simulation {
                 }
                 result
                     .map(|()| {
+                        self.state.step_error = None;
                         self.state.lookahead = Some(memory);
                         stats
                     })
@@ -1487,6 +1510,11 @@ fn check_state_values(s: &SimState) -> Result<(), InputError> {
     }
     if !(s.next_step.is_finite() && s.next_step > 0.0) {
         return Err(InputError::new("state.next_step", s.next_step, "a finite step > 0 s"));
+    }
+    if let Some(e) = s.step_error
+        && !(e.is_finite() && e >= 0.0)
+    {
+        return Err(InputError::new("state.step_error", e, "a finite error norm >= 0"));
     }
     Ok(())
 }

@@ -160,7 +160,7 @@ impl Stepper for DormandPrince {
     ) -> Result<(), AdvanceError<SolveError>> {
         *memory = None;
         let mut out = vec![0.0; ode.outputs_len()];
-        let Point { t, y, h } = at;
+        let Point { t, y, h, .. } = at;
         // An explicit method has no dense output to locate the film limit on: a stage beyond it
         // fails, and the step is shortened until it ends before the limit.
         let s = self.advance(t, y, t_end, h, scale, tol, deadline, |tt, yy, dy| {

@@ -136,12 +136,15 @@ pub trait Ode {
     fn margin(&mut self, t: f64, y: &[f64]) -> f64;
 }
 
-/// Where an advance starts and where it ends: the time, the state and the step to try next.
+/// Where an advance starts and where it ends: the time, the state, the step to try next and,
+/// for a method whose step control remembers it, the error norm of the last accepted step (None:
+/// none yet; a restart keeps it).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Point {
     pub t: f64,
     pub y: Vec<f64>,
     pub h: f64,
+    pub error: Option<f64>,
 }
 
 /// An integration method. It advances an [`Ode`] to a given time under error control, and keeps
@@ -257,7 +260,7 @@ mod every_method {
         let mut stepper = stepper(kind, 3, 1);
         assert_eq!(stepper.kind(), kind);
         let tol = Tolerances { rtol, min_step: 1e-12, max_step: 0.1, max_evaluations: 10_000_000 };
-        let mut at = Point { t: 0.0, y: vec![0.0, 1.0, 0.0], h: 1e-4 };
+        let mut at = Point { t: 0.0, y: vec![0.0, 1.0, 0.0], h: 1e-4, error: None };
         let mut memory = None;
         let mut stats = Stats::default();
         let scale = [rtol * 1e-3; 3];

@@ -499,10 +499,16 @@ impl Stepper for Rosenbrock {
         // Without a memory (a start, or a restart after the inputs changed): from `at`.
         let mut mem = match memory.take() {
             Some(m) => m,
-            None => Box::new(
-                self.start(ode, at.t, &at.y, at.h.max(1e-6), stats)
-                    .map_err(|error| AdvanceError::Rhs { error, time: at.t })?,
-            ),
+            None => {
+                let mut m = self
+                    .start(ode, at.t, &at.y, at.h.max(1e-6), stats)
+                    .map_err(|error| AdvanceError::Rhs { error, time: at.t })?;
+                // A restart keeps the step control's memory (see `SimState::step_error`).
+                if let Some(e) = at.error {
+                    m.err_prev = e;
+                }
+                Box::new(m)
+            }
         };
         let result = self.advance(ode, &mut mem, t_end, scale, tol, deadline);
         let outcome = match result {
@@ -525,6 +531,7 @@ impl Stepper for Rosenbrock {
             }
         };
         at.h = mem.h;
+        at.error = Some(mem.err_prev);
         *memory = Some(mem);
         outcome
     }
