@@ -14,7 +14,11 @@ does. D = F - F_prev - K (x - x_prev) - C (v - v_prev) is the change of the forc
 step that the journal's motion does not explain (the pads' tilts moving inside the FMU), carried
 half a step on: without it the coupling is first order (0.70 % of the orbit at 0.1 ms; the
 linearly implicit Euler step (m I - h C - h^2 K) dv = h (F + W + F_u + h K v) gave 2.04 %), with
-it 0.14 %. The journal FMU integrates the same rotor inside the FMU.
+it 0.14 %. The bearing FMU's journal starts each step at the rotor's x and v and accelerates
+at dv / h over it (the journal velocity's input derivative, fmi2SetRealInputDerivatives), so
+that it ends where the rotor does with the rotor's velocity: a path without the velocity jumps of
+the chord at v_mid (`--chord`), which the pads respond to and which cost the FMU's integrator
+steps. The journal FMU integrates the same rotor inside the FMU.
 
     cargo run --release -- fmu examples/five-pad-lbp.json --coupling bearing --fmi-version 2 --out bearing.fmu
     cargo run --release -- fmu examples/five-pad-lbp.json --coupling journal --fmi-version 2 --out journal.fmu
@@ -36,6 +40,8 @@ parser.add_argument("--unbalance", type=float, default=2e-3, help="m_u e [kg m]"
 parser.add_argument("--duration", type=float, default=0.03, help="simulated time [s]")
 parser.add_argument("--step", type=float, default=1e-4, help="communication step of the coupled run [s]")
 parser.add_argument("--plot", help="write the orbits to this PNG")
+parser.add_argument("--chord", action="store_true",
+                    help="move the bearing FMU's journal along the chord at v_mid (no input derivatives)")
 parser.add_argument("--model", type=int, default=1,
                     help="the FMUs' BearingModel item: 1 nonlinear (default), 2 KC, 3 synchronous, 4 tabulated")
 args = parser.parse_args()
@@ -101,8 +107,14 @@ def coupled(h):
         a = mass * np.eye(2) - 0.5 * h * damping - 0.25 * h * h * stiffness
         dv = np.linalg.solve(a, h * (f + 0.5 * drift + load + unbalance + 0.5 * h * stiffness @ v))
         v_mid = v + 0.5 * dv
-        # Over the step the FMU moves the journal from x at v_mid, i.e. exactly to the new x.
-        bearing.setReal(knowns, [*x, *v_mid])
+        if args.chord:
+            # Over the step the FMU moves the journal from x at v_mid, i.e. exactly to the new x
+            # (its velocity jumps at every communication point).
+            bearing.setReal(knowns, [*x, *v_mid])
+        else:
+            # From x at v, accelerating at dv / h (the journal velocity's input derivative): the
+            # FMU's journal ends at the new x with the new v, and its path is smooth.
+            bearing.setRealInputDerivatives(knowns[2:], [1, 1], list(dv / h))
         bearing.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         x, v = x + h * v_mid, v + dv
         times.append(t + h)

@@ -80,8 +80,14 @@ fn bearing_element_at_the_equilibrium_carries_the_static_load() {
 }
 
 /// Largest bearing-force difference (relative to the load) between a journal run and a bearing
-/// element that is given the run's journal state every `hold` seconds.
+/// element that is given the run's journal state every `hold` seconds; with `smooth`, also the
+/// acceleration that takes its velocity to the run's next one (a host that knows its rotor's
+/// acceleration), else it moves on at the held velocity.
 fn replay_error(hold: f64) -> f64 {
+    replay(hold, false)
+}
+
+fn replay(hold: f64, smooth: bool) -> f64 {
     let b = common::example("five-pad-lbp.json");
     let h = HarmonicForce { axis: 1, amplitude: 1500.0, frequency: 90.0, phase: 0.0 };
     let mut journal_run =
@@ -92,8 +98,14 @@ fn replay_error(hold: f64) -> f64 {
     let n = (0.01 / hold).round() as usize;
     let mut worst: f64 = 0.0;
     for _ in 0..n {
-        element.set_journal(journal_run.state().journal).unwrap();
+        let start = journal_run.state().journal;
+        element.set_journal(start).unwrap();
         journal_run.step(hold).unwrap();
+        if smooth {
+            let end = journal_run.state().journal;
+            let acceleration = [(end[2] - start[2]) / hold, (end[3] - start[3]) / hold];
+            element.place_journal_path(start, acceleration).unwrap();
+        }
         element.step(hold).unwrap();
         element.set_journal(journal_run.state().journal).unwrap();
         let (a, e) = (journal_run.outputs().force, element.outputs().force);
@@ -112,6 +124,44 @@ fn bearing_element_replays_a_journal_run_and_converges_with_the_hold_interval() 
     // The pad tilts lag by O(hold) under the held velocity: at least first order.
     assert!(fine < 0.6 * coarse, "no convergence: {coarse:e} -> {fine:e}");
     assert!(fine < 1e-2, "{fine:e}");
+}
+
+#[test]
+fn a_journal_path_with_its_acceleration_replays_a_journal_run_closer() {
+    // Given the acceleration too, the element's journal velocity is continuous through the hold
+    // points and ends where the run's does.
+    let (chord, coarse, fine) = (replay(1e-4, false), replay(2e-4, true), replay(1e-4, true));
+    println!(
+        "bearing element with the journal's acceleration vs journal run: {coarse:.3e} (hold 0.2 ms), {fine:.3e} (0.1 ms) of the load; at the held velocity {chord:.3e} (0.1 ms)"
+    );
+    // Observed 6.6e-4 against 4.6e-3 at the held velocity (0.14), and 2.6e-3 -> 6.6e-4 as the
+    // hold halves (0.25: second order, where the held velocity is first order).
+    assert!(fine < 0.5 * chord, "{fine:e} against {chord:e} at the held velocity");
+    assert!(fine < 0.4 * coarse, "not second order: {coarse:e} -> {fine:e}");
+}
+
+#[test]
+fn a_journal_path_ends_where_its_acceleration_takes_it() {
+    let b = common::example("five-pad-lbp.json");
+    let cp = b.clearance;
+    let mut sim = Simulation::bearing_element(b, ModelKind::Nonlinear, inputs(vec![]), Settings::default()).unwrap();
+    let eq = sim.equilibrium().clone();
+    let (v, a, h) = ([0.02 * cp * 733.0, -0.01 * cp * 733.0], [3.0, -1.5], 2e-4);
+    sim.place_journal_path([eq.x, eq.y, v[0], v[1]], a).unwrap();
+    sim.step(h).unwrap();
+    let j = sim.state().journal;
+    let exact =
+        [eq.x + v[0] * h + 0.5 * a[0] * h * h, eq.y + v[1] * h + 0.5 * a[1] * h * h, v[0] + a[0] * h, v[1] + a[1] * h];
+    for k in 0..4 {
+        let scale = if k < 2 { cp } else { cp * 733.0 };
+        assert!((j[k] - exact[k]).abs() < 1e-9 * scale, "component {k}: {} vs {}", j[k], exact[k]);
+    }
+    // A state holding a non-finite acceleration is refused, naming it.
+    let mut bad = sim.state().clone();
+    bad.journal_acceleration = Some([f64::NAN, 0.0]);
+    let e = sim.set_state(bad).unwrap_err().to_string();
+    assert!(e.contains("state.journal_acceleration[0]"), "{e}");
+    assert!(sim.place_journal_path(j, [f64::INFINITY, 0.0]).unwrap_err().to_string().contains("journal ax"));
 }
 
 #[test]

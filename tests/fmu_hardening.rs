@@ -485,6 +485,39 @@ fn fmi2_allows_get_fmu_state_and_input_derivatives_before_initialisation() {
     assert_eq!(f.get(&["unbalance"]), vec![3e-4]);
 }
 
+/// FMI 2 input derivatives of the journal velocity: the bearing coupling takes them (the
+/// journal's acceleration over the step: it then ends at x + v h + a h²/2, where the forces
+/// differ from the journal moving on at v), the journal coupling refuses them by name.
+#[test]
+fn fmi2_journal_velocity_derivatives_accelerate_the_bearing_fmus_journal() {
+    let u = unpack("five-pad-lbp.json", "bearing", 2);
+    let vx = common::vr_of(&u.xml, "journal_vx");
+    let h = 1e-4;
+    let forces = |acceleration: Option<f64>| {
+        let f = Fmu2::new(&u);
+        assert_eq!(f.setup(None, 0.0, None), OK);
+        assert_eq!(f.call0("fmi2EnterInitializationMode"), OK);
+        assert_eq!(f.call0("fmi2ExitInitializationMode"), OK);
+        if let Some(a) = acceleration {
+            let der: libloading::Symbol<Derivatives2> = f.sym("fmi2SetRealInputDerivatives");
+            assert_eq!(unsafe { der(f.c, &vx, 1, &1, &a) }, OK, "{}", f.messages());
+        }
+        assert_eq!(f.step(0.0, h), OK, "{}", f.messages());
+        f.get(&["bearing_force_x", "bearing_force_y"])
+    };
+    let (held, accelerated) = (forces(None), forces(Some(50.0)));
+    assert_ne!(held, accelerated, "the acceleration changed nothing");
+    assert_eq!(forces(Some(0.0)), held, "a zero derivative is the held velocity");
+    let u = unpack("five-pad-lbp.json", "journal", 2);
+    let f = Fmu2::new(&u);
+    let speed = common::vr_of(&u.xml, "speed");
+    let der: libloading::Symbol<Derivatives2> = f.sym("fmi2SetRealInputDerivatives");
+    assert_eq!(unsafe { der(f.c, &speed, 1, &1, &10.0) }, OK, "{}", f.messages());
+    let ext = common::vr_of(&u.xml, "external_force_x");
+    assert_eq!(unsafe { der(f.c, &ext, 1, &1, &10.0) }, ERROR);
+    assert!(f.messages().contains("only the speed input"), "{}", f.messages());
+}
+
 /// FMI 3: getters in Instantiated return the start values (and what the start makes of them),
 /// GetFMUState in Instantiated; GetFMUState stays refused in the error state (FMI 3 allows only
 /// getters, SetFMUState, Reset and FreeInstance there).

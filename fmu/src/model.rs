@@ -214,7 +214,15 @@ impl Model {
                         i.speed_rate = 0.0;
                     }
                     Input::ExternalForce(a) => i.external[a.index()] = v,
-                    Input::Journal(m) => i.journal[m.index()] = v,
+                    Input::Journal(m) => {
+                        i.journal[m.index()] = v;
+                        // As the speed's: a velocity set anew without its derivative is held.
+                        match m {
+                            Motion::Vx => i.journal_acceleration[0] = 0.0,
+                            Motion::Vy => i.journal_acceleration[1] = 0.0,
+                            Motion::X | Motion::Y => {}
+                        }
+                    }
                 },
                 Field::Time | Field::Output(_) | Field::Derivative(_) | Field::FilmLimitMargin => {
                     return Err(format!("{name} cannot be set"));
@@ -392,7 +400,7 @@ impl Model {
         sim.set_inputs(inputs).map_err(|e| e.to_string())?;
         let result = match (sim.is_bearing_element(), evaluate) {
             (true, true) => sim.set_journal(i.journal).map_err(|e| e.to_string()),
-            (true, false) => sim.place_journal(i.journal).map_err(|e| e.to_string()),
+            (true, false) => sim.place_journal_path(i.journal, i.journal_acceleration).map_err(|e| e.to_string()),
             (false, true) => sim.reevaluate().map_err(|e| e.to_string()),
             (false, false) => Ok(()),
         };
@@ -863,10 +871,15 @@ impl FmuModel for Model {
         Model::set_string(self, field, name, value)
     }
 
-    /// Only the speed, order 1 (the speed ramps over the step).
+    /// The speed (it ramps over the step) and, for the bearing coupling, the journal velocity
+    /// (its derivative is the journal's acceleration over the step: the path is then smooth
+    /// through the communication points), order 1.
     fn check_input_derivative(&self, field: Field, name: &str, order: i32) -> Result<(), String> {
-        if field != Field::Input(Input::Speed) {
-            return Err(format!("{name}: only the speed input can be interpolated"));
+        let journal_velocity = matches!(field, Field::Input(Input::Journal(Motion::Vx | Motion::Vy)));
+        if field != Field::Input(Input::Speed) && !(journal_velocity && self.setup.coupling == Coupling::Bearing) {
+            return Err(format!(
+                "{name}: only the speed input (and, for the bearing coupling, journal_vx and journal_vy) can be interpolated"
+            ));
         }
         if order != 1 {
             return Err(format!("order {order}: only first derivatives are used"));
@@ -875,11 +888,19 @@ impl FmuModel for Model {
     }
 
     fn set_input_derivatives(&mut self, derivatives: &[(Field, f64)]) -> Result<(), String> {
-        // All are the speed's (checked): the last one given holds.
-        match derivatives.last() {
-            Some(&(_, rate)) => self.set_speed_rate(rate),
-            None => Ok(()),
+        // Checked above: the speed's and the journal velocity's; the last one given of each holds.
+        let mut i = self.inputs;
+        for &(field, rate) in derivatives {
+            match field {
+                Field::Input(Input::Speed) => i.speed_rate = rate,
+                Field::Input(Input::Journal(Motion::Vx)) => i.journal_acceleration[0] = rate,
+                Field::Input(Input::Journal(Motion::Vy)) => i.journal_acceleration[1] = rate,
+                _ => return Err(format!("{field:?} has no derivative")),
+            }
         }
+        i.validate(&self.setup)?;
+        self.commit(self.params, i, true);
+        Ok(())
     }
 
     fn dependencies(&self, output: Field) -> Vec<Field> {

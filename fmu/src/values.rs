@@ -197,6 +197,10 @@ pub struct InputValues {
     pub speed_rate: f64,
     pub external: [f64; 2],
     pub journal: [f64; 4],
+    /// d(journal_vx, journal_vy)/dt given with the journal velocity (FMI 2 input derivatives,
+    /// bearing coupling): the journal's acceleration over the step, 0 = moving on at its velocity.
+    #[serde(default)]
+    pub journal_acceleration: [f64; 2],
 }
 
 impl InputValues {
@@ -208,6 +212,7 @@ impl InputValues {
             speed_rate: 0.0,
             external: [0.0; 2],
             journal: [s.journal[0], s.journal[1], 0.0, 0.0],
+            journal_acceleration: [0.0; 2],
         }
     }
 
@@ -229,6 +234,11 @@ impl InputValues {
     pub fn validate(&self, setup: &Setup) -> Result<(), String> {
         if !self.speed_rate.is_finite() {
             return Err(bad("speed derivative", self.speed_rate, "a finite number"));
+        }
+        for (name, a) in ["journal_vx derivative", "journal_vy derivative"].iter().zip(self.journal_acceleration) {
+            if !a.is_finite() {
+                return Err(bad(name, a, "a finite number"));
+            }
         }
         check_all(setup, &self.fields(), &InputValues::start(setup).fields())?;
         let force = self.external[0].hypot(self.external[1]);
@@ -341,7 +351,13 @@ mod tests {
     #[test]
     fn inputs_within_limits_and_reverse_rotation_refused_with_the_reason() {
         let s = setup();
-        let ok = InputValues { speed: 733.0, speed_rate: 0.0, external: [0.0; 2], journal: [0.0; 4] };
+        let ok = InputValues {
+            speed: 733.0,
+            speed_rate: 0.0,
+            external: [0.0; 2],
+            journal: [0.0; 4],
+            journal_acceleration: [0.0; 2],
+        };
         assert!(ok.validate(&s).is_ok());
         let e = InputValues { speed: 1e300, ..ok }.validate(&s).unwrap_err();
         assert!(e.contains("200 m/s"), "{e}");

@@ -656,7 +656,7 @@ fn rows(setup: &Setup) -> Vec<Row> {
                         if k < 2 {
                             "a position the film cannot carry is refused"
                         } else {
-                            "at most the speed of the centre orbiting the pad clearance at the speed limit (a journal surface speed of 200 m/s)"
+                            "at most the speed of the centre orbiting the pad clearance at the speed limit (a journal surface speed of 200 m/s); FMI 2 hosts may give its first derivative (fmi2SetRealInputDerivatives), the journal's acceleration over the step, so that the path stays smooth through the communication points"
                         }
                     ),
                 )

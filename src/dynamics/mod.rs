@@ -89,6 +89,11 @@ pub struct SimState {
     /// natural step. None while `lookahead` holds it, and before the first step.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub step_error: Option<f64>,
+    /// A bearing element's journal acceleration [m/s²] over the coming step (None: 0, the
+    /// journal moves on at its velocity): with it the path a host gives is smooth through the
+    /// communication points (position and velocity continuous), not a chord with a kink at each.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub journal_acceleration: Option<[f64; 2]>,
 }
 
 impl SimState {
@@ -652,6 +657,7 @@ impl Simulation {
             next_step: 1e-5,
             lookahead: None,
             step_error: None,
+            journal_acceleration: None,
         };
         let dynamics = match kind {
             ModelKind::Nonlinear => {
@@ -764,10 +770,20 @@ impl Simulation {
     }
 
     /// Set the journal of a bearing element for the next step without re-evaluating the outputs
-    /// (they stay those of the previous journal until the step; see [`set_journal`]).
+    /// (they stay those of the previous journal until the step; see [`set_journal`]). The
+    /// journal moves on at its velocity ([`place_journal_path`] gives it an acceleration too).
     ///
     /// [`set_journal`]: Self::set_journal
+    /// [`place_journal_path`]: Self::place_journal_path
     pub fn place_journal(&mut self, journal: [f64; 4]) -> Result<(), InputError> {
+        self.place_journal_path(journal, [0.0; 2])
+    }
+
+    /// Set the journal of a bearing element and its acceleration [m/s²] over the next step: it
+    /// moves on x + v τ + a τ²/2 (a host that knows its rotor's acceleration gives a path whose
+    /// velocity is continuous through the communication points; a chord at constant velocity
+    /// kinks there, and the pads' response to each kink costs the integrator steps).
+    pub fn place_journal_path(&mut self, journal: [f64; 4], acceleration: [f64; 2]) -> Result<(), InputError> {
         if !self.system.prescribed {
             return Err(InputError::new(
                 "journal",
@@ -779,8 +795,14 @@ impl Simulation {
             let name = ["journal x", "journal y", "journal vx", "journal vy"][i];
             return Err(InputError::new(name, journal[i], "a finite value"));
         }
-        if journal != self.state.journal {
+        if let Some(i) = acceleration.iter().position(|v| !v.is_finite()) {
+            let name = ["journal ax", "journal ay"][i];
+            return Err(InputError::new(name, acceleration[i], "a finite value"));
+        }
+        let acceleration = (acceleration != [0.0; 2]).then_some(acceleration);
+        if journal != self.state.journal || acceleration != self.state.journal_acceleration {
             self.state.journal = journal;
+            self.state.journal_acceleration = acceleration;
             self.state.restart();
         }
         Ok(())
@@ -789,11 +811,11 @@ impl Simulation {
     /// Set the journal position [m] and velocity [m/s] of a bearing element; the outputs are
     /// re-evaluated (the massless pad rates that the next step starts from are left untouched).
     pub fn set_journal(&mut self, journal: [f64; 4]) -> Result<(), InputError> {
-        let kept = self.state.journal;
+        let kept = (self.state.journal, self.state.journal_acceleration, self.state.step_error);
         let lookahead = self.state.lookahead.clone();
         self.place_journal(journal)?;
         if let Err(e) = self.refresh_outputs(false) {
-            self.state.journal = kept;
+            (self.state.journal, self.state.journal_acceleration, self.state.step_error) = kept;
             self.state.lookahead = lookahead;
             let _ = self.refresh_outputs(false);
             return Err(InputError::new(
@@ -1442,6 +1464,7 @@ impl Simulation {
             error: self.state.step_error,
         };
         let mut memory = self.state.lookahead.take();
+        self.system.journal_acceleration = self.state.journal_acceleration.unwrap_or([0.0; 2]);
         let mut ode = SystemOde::new(&mut self.system, &self.inputs, &warm);
         ode.deadline = self.deadline;
         let result =
@@ -1515,6 +1538,13 @@ fn check_state_values(s: &SimState) -> Result<(), InputError> {
         && !(e.is_finite() && e >= 0.0)
     {
         return Err(InputError::new("state.step_error", e, "a finite error norm >= 0"));
+    }
+    if let Some(i) = s.journal_acceleration.iter().flatten().position(|v| !v.is_finite()) {
+        return Err(InputError::new(
+            format!("state.journal_acceleration[{i}]"),
+            s.journal_acceleration.unwrap()[i],
+            "a finite number",
+        ));
     }
     Ok(())
 }

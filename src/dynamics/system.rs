@@ -23,6 +23,8 @@ pub(crate) struct System {
     pub bearing: Box<dyn BearingDynamics>,
     /// A bearing element: the journal is the caller's and moves at constant velocity in a step.
     pub prescribed: bool,
+    /// A prescribed journal's acceleration over the step under way [m/s²].
+    pub journal_acceleration: [f64; 2],
     /// The film thickness below which the solution has left the model's valid range [m].
     pub min_film: f64,
     algebraic: Vec<bool>,
@@ -53,7 +55,7 @@ impl System {
         let algebraic = layout.algebraic();
         let gains = |axis| rotor.force_gains(axis).into_iter().map(|g| (g.row, 1.0 / g.inertia)).collect();
         let force_gains = [gains(0), gains(1)];
-        System { layout, rotor, bearing, prescribed, min_film, algebraic, force_gains }
+        System { layout, rotor, bearing, prescribed, journal_acceleration: [0.0; 2], min_film, algebraic, force_gains }
     }
 
     pub fn len(&self) -> usize {
@@ -106,8 +108,8 @@ impl System {
         if self.prescribed {
             dy[j] = y[j + 2];
             dy[j + 1] = y[j + 3];
-            dy[j + 2] = 0.0;
-            dy[j + 3] = 0.0;
+            dy[j + 2] = self.journal_acceleration[0];
+            dy[j + 3] = self.journal_acceleration[1];
             return Ok(());
         }
         let mut force =
