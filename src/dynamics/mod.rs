@@ -82,13 +82,12 @@ pub struct SimState {
     /// has integrated beyond `time`.
     #[serde(default)]
     pub lookahead: Option<Box<StepMemory>>,
-    /// The error norm of the last accepted step, kept for the step-size control when a change
-    /// of the inputs (a host moving a bearing element's journal) drops `lookahead` and restarts
-    /// the integration: without it every restart halves the step (the PI controller's memory
-    /// would start over at a small error), and a bearing driven at 0.1 ms never reaches its
-    /// natural step. None while `lookahead` holds it, and before the first step.
+    /// What a change of the inputs (a host moving a bearing element's journal), which drops
+    /// `lookahead` and restarts the integration, carries over from it: the step control's error
+    /// norm and the Jacobian ([`integrator::Carried`]). Saved with the state so that a restored
+    /// state continues bit for bit. None while `lookahead` holds them, and before the first step.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub step_error: Option<f64>,
+    pub carried: Option<Box<integrator::Carried>>,
     /// A bearing element's journal acceleration [m/s²] over the coming step (None: 0, the
     /// journal moves on at its velocity): with it the path a host gives is smooth through the
     /// communication points (position and velocity continuous), not a chord with a kink at each.
@@ -101,7 +100,7 @@ impl SimState {
     /// state), keeping its step control's error norm.
     fn restart(&mut self) {
         if let Some(m) = self.lookahead.take() {
-            self.step_error = Some(m.err_prev);
+            self.carried = Some(Box::new(integrator::Carried::from_memory(&m)));
         }
     }
 
@@ -656,7 +655,7 @@ impl Simulation {
             pads,
             next_step: 1e-5,
             lookahead: None,
-            step_error: None,
+            carried: None,
             journal_acceleration: None,
         };
         let dynamics = match kind {
@@ -811,11 +810,11 @@ impl Simulation {
     /// Set the journal position [m] and velocity [m/s] of a bearing element; the outputs are
     /// re-evaluated (the massless pad rates that the next step starts from are left untouched).
     pub fn set_journal(&mut self, journal: [f64; 4]) -> Result<(), InputError> {
-        let kept = (self.state.journal, self.state.journal_acceleration, self.state.step_error);
+        let kept = (self.state.journal, self.state.journal_acceleration, self.state.carried.clone());
         let lookahead = self.state.lookahead.clone();
         self.place_journal(journal)?;
         if let Err(e) = self.refresh_outputs(false) {
-            (self.state.journal, self.state.journal_acceleration, self.state.step_error) = kept;
+            (self.state.journal, self.state.journal_acceleration, self.state.carried) = kept;
             self.state.lookahead = lookahead;
             let _ = self.refresh_outputs(false);
             return Err(InputError::new(
@@ -963,6 +962,11 @@ impl Simulation {
                     "the step containing the state's time",
                 ));
             }
+        }
+        if let Some(c) = &state.carried {
+            c.check(self.y.len(), self.system.outputs_len() + STEP_END_OUTPUTS).map_err(|e| {
+                InputError::new("state.carried", e, "what a restart carries over from an accepted step")
+            })?;
         }
         // What a refusal puts back exactly (outputs included: no re-evaluation).
         let kept = (self.rates.clone(), self.last.clone(), self.y.clone());
@@ -1461,7 +1465,7 @@ impl Simulation {
             t: self.state.time,
             y: std::mem::take(&mut self.y),
             h: self.state.next_step,
-            error: self.state.step_error,
+            carried: self.state.carried.clone(),
         };
         let mut memory = self.state.lookahead.take();
         self.system.journal_acceleration = self.state.journal_acceleration.unwrap_or([0.0; 2]);
@@ -1478,10 +1482,10 @@ impl Simulation {
             }
             _ => None,
         };
-        let Point { t: time, y, h, error } = at;
+        let Point { t: time, y, h, carried } = at;
         self.state.time = time;
         self.state.next_step = h;
-        self.state.step_error = error;
+        self.state.carried = carried;
         self.y = y;
         match memory {
             Some(memory) => {
@@ -1490,7 +1494,7 @@ impl Simulation {
                 }
                 result
                     .map(|()| {
-                        self.state.step_error = None;
+                        self.state.carried = None;
                         self.state.lookahead = Some(memory);
                         stats
                     })
@@ -1534,11 +1538,7 @@ fn check_state_values(s: &SimState) -> Result<(), InputError> {
     if !(s.next_step.is_finite() && s.next_step > 0.0) {
         return Err(InputError::new("state.next_step", s.next_step, "a finite step > 0 s"));
     }
-    if let Some(e) = s.step_error
-        && !(e.is_finite() && e >= 0.0)
-    {
-        return Err(InputError::new("state.step_error", e, "a finite error norm >= 0"));
-    }
+
     if let Some(i) = s.journal_acceleration.iter().flatten().position(|v| !v.is_finite()) {
         return Err(InputError::new(
             format!("state.journal_acceleration[{i}]"),

@@ -137,14 +137,55 @@ pub trait Ode {
 }
 
 /// Where an advance starts and where it ends: the time, the state, the step to try next and,
-/// for a method whose step control remembers it, the error norm of the last accepted step (None:
-/// none yet; a restart keeps it).
+/// on a restart, what the method carries over from before it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Point {
     pub t: f64,
     pub y: Vec<f64>,
     pub h: f64,
-    pub error: Option<f64>,
+    pub carried: Option<Box<Carried>>,
+}
+
+/// What a restart (the inputs changed: a host moved a bearing element's journal) carries over
+/// from a method's memory: the step control's error norm of the last accepted step, and the
+/// Jacobian with its outputs' rows and age. The system changed, so the memory's step no longer
+/// describes it, but its Jacobian is still a good approximation, which a W-method may use as it
+/// is: without them every restart would halve the step (the PI controller starting over at a
+/// small error) and take a fresh Jacobian.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Carried {
+    pub error: f64,
+    /// Column-major, as in [`StepMemory`]; empty: none.
+    pub jacobian: Vec<f64>,
+    pub output_jacobian: Vec<f64>,
+    pub jacobian_age: Option<usize>,
+}
+
+impl Carried {
+    /// What a restart keeps of `memory`.
+    pub fn from_memory(memory: &StepMemory) -> Self {
+        Carried {
+            error: memory.err_prev,
+            jacobian: memory.jacobian.clone(),
+            output_jacobian: memory.output_jacobian.clone(),
+            jacobian_age: memory.jacobian_age,
+        }
+    }
+
+    /// Finite values of the sizes of a system with `n` states and `outputs` outputs (or no
+    /// Jacobian), a non-negative error norm.
+    pub fn check(&self, n: usize, outputs: usize) -> Result<(), String> {
+        let sizes = (self.jacobian.is_empty() && self.output_jacobian.is_empty())
+            || (self.jacobian.len() == n * n && self.output_jacobian.len() == outputs * n);
+        if !sizes {
+            return Err("its Jacobian does not have this system's size".into());
+        }
+        let finite = self.error.is_finite() && self.jacobian.iter().chain(&self.output_jacobian).all(|v| v.is_finite());
+        if !finite || self.error < 0.0 {
+            return Err("it holds values that are not finite, or a negative error norm".into());
+        }
+        Ok(())
+    }
 }
 
 /// An integration method. It advances an [`Ode`] to a given time under error control, and keeps
@@ -260,7 +301,7 @@ mod every_method {
         let mut stepper = stepper(kind, 3, 1);
         assert_eq!(stepper.kind(), kind);
         let tol = Tolerances { rtol, min_step: 1e-12, max_step: 0.1, max_evaluations: 10_000_000 };
-        let mut at = Point { t: 0.0, y: vec![0.0, 1.0, 0.0], h: 1e-4, error: None };
+        let mut at = Point { t: 0.0, y: vec![0.0, 1.0, 0.0], h: 1e-4, carried: None };
         let mut memory = None;
         let mut stats = Stats::default();
         let scale = [rtol * 1e-3; 3];

@@ -31,7 +31,7 @@
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use super::{AdvanceError, IntegratorKind, Ode, Point, Stats, Stepper, Tolerances};
+use super::{AdvanceError, Carried, IntegratorKind, Ode, Point, Stats, Stepper, Tolerances};
 use crate::error::SolveError;
 
 const GAMMA: f64 = 0.435_866_521_508_459;
@@ -197,6 +197,20 @@ impl Rosenbrock {
         h: f64,
         stats: &mut Stats,
     ) -> Result<StepMemory, SolveError> {
+        self.start_carried(ode, t, y, h, None, stats)
+    }
+
+    /// [`start`](Self::start) after a restart, with what the method carries over: its error norm,
+    /// and its Jacobian unless that has reached its age limit (then a fresh one is taken).
+    pub fn start_carried(
+        &mut self,
+        ode: &mut (impl Ode + ?Sized),
+        t: f64,
+        y: &[f64],
+        h: f64,
+        carried: Option<&Carried>,
+        stats: &mut Stats,
+    ) -> Result<StepMemory, SolveError> {
         self.load_mass(ode);
         let mut y = y.to_vec();
         let empty = StepEnd { t, y: Vec::new(), slope: Vec::new(), outputs: Vec::new(), output_slopes: Vec::new() };
@@ -215,8 +229,28 @@ impl Rosenbrock {
         ode.rhs(t, &y, &mut self.f, &mut self.out)?;
         ode.step_end(&mut self.out);
         stats.evaluations += 1;
-        self.take_jacobian(ode, t, &y, &mut mem)?;
-        stats.jacobians += 1;
+        let (n, nout) = (self.n, self.nout);
+        let usable = carried.filter(|c| {
+            c.jacobian.len() == n * n
+                && c.output_jacobian.len() == nout * n
+                && c.jacobian_age.is_some_and(|age| age < MAX_JACOBIAN_AGE)
+        });
+        match usable {
+            Some(c) => {
+                self.jac.as_mut_slice().copy_from_slice(&c.jacobian);
+                self.out_jac.as_mut_slice().copy_from_slice(&c.output_jacobian);
+                mem.jacobian.clone_from(&c.jacobian);
+                mem.output_jacobian.clone_from(&c.output_jacobian);
+                mem.jacobian_age = c.jacobian_age;
+            }
+            None => {
+                self.take_jacobian(ode, t, &y, &mut mem)?;
+                stats.jacobians += 1;
+            }
+        }
+        if let Some(c) = carried {
+            mem.err_prev = c.error;
+        }
         let mut end = StepEnd { t, y, slope: Vec::new(), outputs: Vec::new(), output_slopes: Vec::new() };
         self.complete_end(ode, &mut end, &self.f, &self.out);
         mem.f_end.copy_from_slice(&self.f);
@@ -499,16 +533,10 @@ impl Stepper for Rosenbrock {
         // Without a memory (a start, or a restart after the inputs changed): from `at`.
         let mut mem = match memory.take() {
             Some(m) => m,
-            None => {
-                let mut m = self
-                    .start(ode, at.t, &at.y, at.h.max(1e-6), stats)
-                    .map_err(|error| AdvanceError::Rhs { error, time: at.t })?;
-                // A restart keeps the step control's memory (see `SimState::step_error`).
-                if let Some(e) = at.error {
-                    m.err_prev = e;
-                }
-                Box::new(m)
-            }
+            None => Box::new(
+                self.start_carried(ode, at.t, &at.y, at.h.max(1e-6), at.carried.as_deref(), stats)
+                    .map_err(|error| AdvanceError::Rhs { error, time: at.t })?,
+            ),
         };
         let result = self.advance(ode, &mut mem, t_end, scale, tol, deadline);
         let outcome = match result {
@@ -531,7 +559,7 @@ impl Stepper for Rosenbrock {
             }
         };
         at.h = mem.h;
-        at.error = Some(mem.err_prev);
+        at.carried = None;
         *memory = Some(mem);
         outcome
     }
