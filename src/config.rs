@@ -99,12 +99,40 @@ pub struct ThermalConfig {
     /// W/(m² K), pad back and sides to the oil; required with `pad_conductivity`.
     #[serde(default)]
     pub pad_convection: Option<f64>,
+    /// W/(m² K), pad leading/trailing faces and axial ends; default `pad_convection`.
+    #[serde(default)]
+    pub pad_side_convection: Option<f64>,
+    #[serde(default)]
+    pub pad_end_convection: Option<f64>,
     /// °C; default the supply temperature.
     #[serde(default)]
     pub housing_oil_temperature: Option<f64>,
     /// °C; default: from the journal's heat balance.
     #[serde(default)]
     pub journal_temperature: Option<f64>,
+    /// true: the pads' thermal bow, elastic bending and free expansion and the journal's and
+    /// shell's thermal growth are fed back into the film; default false (rigid, cold geometry).
+    #[serde(default)]
+    pub pad_deformation: Option<bool>,
+    /// Pa; default 2.07e11 (steel).
+    #[serde(default)]
+    pub pad_elastic_modulus: Option<f64>,
+    /// Default 0.3.
+    #[serde(default)]
+    pub pad_poisson_ratio: Option<f64>,
+    /// 1/K; default 1.17e-5 (carbon steel), for the pads, journal and shell alike.
+    #[serde(default)]
+    pub pad_expansion: Option<f64>,
+    #[serde(default)]
+    pub journal_expansion: Option<f64>,
+    #[serde(default)]
+    pub shell_expansion: Option<f64>,
+    /// °C; the temperature of the given (cold) clearances; default 20.
+    #[serde(default)]
+    pub reference_temperature: Option<f64>,
+    /// °C; default the oil around the pads (the housing oil temperature, else the supply).
+    #[serde(default)]
+    pub shell_temperature: Option<f64>,
 }
 
 /// Either a uniform set of pads or an explicit list.
@@ -361,6 +389,8 @@ impl ThermalConfig {
             for (name, v) in [
                 ("thermal.oil_conductivity", self.oil_conductivity),
                 ("thermal.pad_convection", self.pad_convection),
+                ("thermal.pad_side_convection", self.pad_side_convection),
+                ("thermal.pad_end_convection", self.pad_end_convection),
                 ("thermal.housing_oil_temperature", self.housing_oil_temperature),
                 ("thermal.journal_temperature", self.journal_temperature),
             ] {
@@ -393,6 +423,14 @@ impl ThermalConfig {
                 ));
             }
         };
+        let side_convection = match self.pad_side_convection {
+            Some(h) => in_range("thermal.pad_side_convection", h, 0.0, 1e5, "[0, 1e5] W/(m² K)")?,
+            None => convection,
+        };
+        let end_convection = match self.pad_end_convection {
+            Some(h) => in_range("thermal.pad_end_convection", h, 0.0, 1e5, "[0, 1e5] W/(m² K)")?,
+            None => convection,
+        };
         let housing_oil_temperature = match self.housing_oil_temperature {
             Some(t) => in_range("thermal.housing_oil_temperature", t, -20.0, 200.0, "[-20, 200] °C")?,
             None => supply,
@@ -412,8 +450,75 @@ impl ThermalConfig {
             oil_conductivity,
             pad_conductivity,
             convection,
+            side_convection,
+            end_convection,
             housing_oil_temperature,
             journal_temperature,
+        }))
+    }
+
+    /// The deformation options (`None` unless `pad_deformation` is true).
+    fn deformation(
+        &self,
+        surroundings: f64,
+        pad_thickness: f64,
+    ) -> Result<Option<crate::lubricant::Deformation>, InputError> {
+        let given = [
+            ("thermal.pad_elastic_modulus", self.pad_elastic_modulus),
+            ("thermal.pad_poisson_ratio", self.pad_poisson_ratio),
+            ("thermal.pad_expansion", self.pad_expansion),
+            ("thermal.journal_expansion", self.journal_expansion),
+            ("thermal.shell_expansion", self.shell_expansion),
+            ("thermal.reference_temperature", self.reference_temperature),
+            ("thermal.shell_temperature", self.shell_temperature),
+        ];
+        if self.pad_deformation != Some(true) {
+            for (name, v) in given {
+                if v.is_some() {
+                    return Err(InputError::new(name, "given", "only with thermal.pad_deformation: true"));
+                }
+            }
+            return Ok(None);
+        }
+        let in_range = |name: &str, v: Option<f64>, default: f64, lo: f64, hi: f64, allowed: &str| match v {
+            None => Ok(default),
+            Some(v) if v.is_finite() && (lo..=hi).contains(&v) => Ok(v),
+            Some(v) => Err(InputError::new(name, v, allowed)),
+        };
+        let expansion = |name: &str, v: Option<f64>| {
+            in_range(name, v, 1.17e-5, 0.0, 1e-4, "[0, 1e-4] 1/K (steel ≈ 1.17e-5, babbitt ≈ 2.3e-5)")
+        };
+        let elastic_modulus = in_range(
+            "thermal.pad_elastic_modulus",
+            self.pad_elastic_modulus,
+            2.07e11,
+            1e9,
+            1e12,
+            "[1e9, 1e12] Pa (steel ≈ 2.07e11)",
+        )?;
+        let poisson_ratio = in_range("thermal.pad_poisson_ratio", self.pad_poisson_ratio, 0.3, 0.0, 0.49, "[0, 0.49]")?;
+        let pad_expansion = expansion("thermal.pad_expansion", self.pad_expansion)?;
+        let journal_expansion = expansion("thermal.journal_expansion", self.journal_expansion)?;
+        let shell_expansion = expansion("thermal.shell_expansion", self.shell_expansion)?;
+        let reference_temperature =
+            in_range("thermal.reference_temperature", self.reference_temperature, 20.0, -50.0, 100.0, "[-50, 100] °C")?;
+        let shell_temperature =
+            in_range("thermal.shell_temperature", self.shell_temperature, surroundings, -20.0, 200.0, "[-20, 200] °C")?;
+        if !(pad_thickness > 0.0) {
+            return Err(InputError::new(
+                "pad_thickness",
+                pad_thickness,
+                "a thickness > 0 m (the pads deform: thermal.pad_deformation is true)",
+            ));
+        }
+        Ok(Some(crate::lubricant::Deformation {
+            elastic_modulus,
+            poisson_ratio,
+            pad_expansion,
+            journal_expansion,
+            shell_expansion,
+            reference_temperature,
+            shell_temperature,
         }))
     }
 
@@ -488,7 +593,9 @@ impl ThermalConfig {
             ));
         }
         let conduction = self.conduction(t, pad_thickness)?;
-        Ok(ThermalModel { lubricant, supply_temperature: t, mixing, supply_flow, conduction })
+        let surroundings = conduction.map(|c| c.housing_oil_temperature).unwrap_or(t);
+        let deformation = self.deformation(surroundings, pad_thickness)?;
+        Ok(ThermalModel { lubricant, supply_temperature: t, mixing, supply_flow, conduction, deformation })
     }
 }
 

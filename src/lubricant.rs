@@ -137,6 +137,26 @@ pub struct ThermalModel {
     pub supply_flow: Option<f64>,
     /// Heat conduction into the pads and the journal (`None`: the adiabatic film of today).
     pub conduction: Option<Conduction>,
+    /// Pad deformation and hot clearances fed back into the film (`None`: rigid, cold geometry).
+    pub deformation: Option<Deformation>,
+}
+
+/// Thermoelastic deformation of the pads and the thermal growth of journal and shell (the model is
+/// [`crate::thermal`]'s deformation module, stated in docs/theory.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Deformation {
+    /// Young's modulus of the pads [Pa].
+    pub elastic_modulus: f64,
+    /// Poisson's ratio of the pads (plane strain: a pad bends as a wide plate).
+    pub poisson_ratio: f64,
+    /// Linear thermal expansion coefficients of the pads, the journal and the shell [1/K].
+    pub pad_expansion: f64,
+    pub journal_expansion: f64,
+    pub shell_expansion: f64,
+    /// The temperature at which the clearances are the given (cold) ones [°C].
+    pub reference_temperature: f64,
+    /// The shell's (pad carrier's) temperature [°C].
+    pub shell_temperature: f64,
 }
 
 /// Heat conduction across the film into the pads and the journal, and out of the pads' backs
@@ -147,8 +167,11 @@ pub struct Conduction {
     pub oil_conductivity: f64,
     /// Pad thermal conductivity [W/(m K)].
     pub pad_conductivity: f64,
-    /// Heat transfer coefficient from the pad's back and sides to the oil around it [W/(m² K)].
+    /// Heat transfer coefficient from the pad's back to the oil around it [W/(m² K)].
     pub convection: f64,
+    /// On its leading and trailing faces, and on its two axial ends [W/(m² K)].
+    pub side_convection: f64,
+    pub end_convection: f64,
     /// Temperature of the oil around the pads [°C].
     pub housing_oil_temperature: f64,
     /// The journal's temperature [°C] (`None`: from its heat balance, no net heat into it).
@@ -196,4 +219,23 @@ pub struct PadTemperatures {
     /// What the groove holds for the pad: its fresh oil plus the upstream pad's outflow [m³/s]
     /// (with carry-over the supply is taken to make up any demand: infinite).
     pub groove_flow: f64,
+    /// The pad's deformation and hot clearance (`None` without `thermal.pad_deformation`).
+    pub deformation: Option<PadDeformation>,
+}
+
+/// The deformation of one pad at a thermal equilibrium [m].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PadDeformation {
+    /// The largest recession of the pad's surface from the journal relative to its pivot
+    /// (thermal bow, elastic bending and the free expansion's opening of the arc): its crown.
+    pub crown: f64,
+    /// Of which the thermal bow and the elastic bending at the same point.
+    pub thermal_bow: f64,
+    pub elastic: f64,
+    /// The hot assembled clearance at the pivot: Cb plus the shell's growth, less the pad's
+    /// thickness growth and the journal's growth.
+    pub hot_clearance: f64,
+    /// The journal's and the shell's radial thermal growth (the same for every pad).
+    pub journal_growth: f64,
+    pub shell_growth: f64,
 }

@@ -341,6 +341,11 @@ impl NativeBearing {
             e.set_item("fresh_oil_flow", oil.fresh_flow)?;
             e.set_item("drain_temperature", oil.drain_temperature)?;
         }
+        // As the CLI JSON: the journal's and shell's thermal growth (`thermal.pad_deformation`).
+        if let Some(df) = eq.pads.first().and_then(|p| p.thermal).and_then(|t| t.deformation) {
+            e.set_item("journal_growth", df.journal_growth)?;
+            e.set_item("shell_growth", df.shell_growth)?;
+        }
         e.set_item("power_loss", eq.power_loss())?;
         let f = eq.flow();
         let flow = PyDict::new(py);
@@ -373,6 +378,12 @@ impl NativeBearing {
                     d.set_item("pad_75_temperature", t.pad_75)?;
                     d.set_item("heat_to_pad", t.heat_to_pad)?;
                     d.set_item("heat_to_journal", t.heat_to_journal)?;
+                }
+                if let Some(df) = t.deformation {
+                    d.set_item("crown", df.crown)?;
+                    d.set_item("crown_thermal_bow", df.thermal_bow)?;
+                    d.set_item("crown_elastic", df.elastic)?;
+                    d.set_item("hot_clearance", df.hot_clearance)?;
                 }
             }
             let m4 = |m: &nalgebra::Matrix4<f64>| -> [[f64; 4]; 4] {

@@ -107,6 +107,11 @@ pub struct EquilibriumOut {
     pub fresh_oil_flow: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drain_temperature: Option<f64>,
+    /// `thermal.pad_deformation` only: the journal's and the shell's radial thermal growth [m].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub journal_growth: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shell_growth: Option<f64>,
     /// Viscous power of all films [W].
     pub power_loss: f64,
     /// Flows of all pads [m³/s].
@@ -164,6 +169,18 @@ pub struct PadOut {
     pub heat_to_pad: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub heat_to_journal: Option<f64>,
+    /// `thermal.pad_deformation` only [m]: the pad's crown (its surface's largest recession from
+    /// the journal relative to its pivot: thermal bow, elastic bending and the free expansion's
+    /// opening), the thermal bow's and the elastic bending's parts of it, and the hot assembled
+    /// clearance at the pivot.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crown: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crown_thermal_bow: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crown_elastic: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hot_clearance: Option<f64>,
     /// With `--pad-matrices`: the film's K and B in (x, y, δ, ξ) [N/m, N, N m/rad, ...].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<[[f64; 4]; 4]>,
@@ -266,6 +283,7 @@ pub fn point(
     let b = &model.bearing;
     let w = op.load_magnitude();
     let oil = b.thermal.as_ref().and_then(|t| crate::thermal::oil_balance(eq, t));
+    let deformed = |k: usize| eq.pads.get(k).and_then(|p| p.thermal).and_then(|t| t.deformation);
     Point {
         operating: OperatingOut {
             speed_rpm,
@@ -283,6 +301,8 @@ pub fn point(
             journal_temperature: eq.pads.first().and_then(|p| p.thermal).and_then(|t| t.journal),
             fresh_oil_flow: oil.as_ref().map(|o| o.fresh_flow),
             drain_temperature: oil.as_ref().map(|o| o.drain_temperature),
+            journal_growth: deformed(0).map(|d| d.journal_growth),
+            shell_growth: deformed(0).map(|d| d.shell_growth),
             power_loss: eq.power_loss(),
             flow: {
                 let f = eq.flow();
@@ -313,6 +333,10 @@ pub fn point(
                     pad_75_temperature: p.thermal.filter(|t| t.journal.is_some()).map(|t| t.pad_75),
                     heat_to_pad: p.thermal.filter(|t| t.journal.is_some()).map(|t| t.heat_to_pad),
                     heat_to_journal: p.thermal.filter(|t| t.journal.is_some()).map(|t| t.heat_to_journal),
+                    crown: p.thermal.and_then(|t| t.deformation).map(|d| d.crown),
+                    crown_thermal_bow: p.thermal.and_then(|t| t.deformation).map(|d| d.thermal_bow),
+                    crown_elastic: p.thermal.and_then(|t| t.deformation).map(|d| d.elastic),
+                    hot_clearance: p.thermal.and_then(|t| t.deformation).map(|d| d.hot_clearance),
                     stiffness: None,
                     damping: None,
                 })
@@ -432,6 +456,20 @@ pub fn print_table(name: &str, p: &Point, dimensionless: bool) {
             cell(pad.power_loss, 10, 1),
             cell(pad.inlet_flow * lpm, 11, 3),
             if pad.unloaded { "unloaded" } else { "" }
+        );
+    }
+    if let (Some(uj), Some(us)) = (e.journal_growth, e.shell_growth) {
+        let list = |f: &dyn Fn(&PadOut) -> Option<f64>| -> String {
+            e.pads.iter().filter_map(f).map(|v| fixed(v * 1e6, 2)).collect::<Vec<_>>().join(", ")
+        };
+        println!(
+            "deformation: journal grows {} um, shell {} um; per pad: crown {} um (thermal bow {}, elastic {}); hot clearance at the pivot {} um",
+            fixed(uj * 1e6, 2),
+            fixed(us * 1e6, 2),
+            list(&|p| p.crown),
+            list(&|p| p.crown_thermal_bow),
+            list(&|p| p.crown_elastic),
+            list(&|p| p.hot_clearance)
         );
     }
     if let Some(tj) = e.journal_temperature {

@@ -298,7 +298,23 @@ pub const FIELDS: &[Field] = &[
         When("`thermal.pad_conductivity` is given"),
         "",
         "[0, 1e5]",
-        "heat transfer coefficient from the pads' backs, leading/trailing faces and axial ends to the oil",
+        "heat transfer coefficient from the pads' backs (and, by default, leading/trailing faces and axial ends) to the oil",
+    ),
+    f(
+        "thermal.pad_side_convection",
+        "W/(m² K)",
+        When("`thermal.pad_conductivity` is given"),
+        "`pad_convection`",
+        "[0, 1e5]",
+        "the same on the pads' leading and trailing faces only",
+    ),
+    f(
+        "thermal.pad_end_convection",
+        "W/(m² K)",
+        When("`thermal.pad_conductivity` is given"),
+        "`pad_convection`",
+        "[0, 1e5]",
+        "the same on the pads' two axial ends only (0: insulated, as a 2-D pad model)",
     ),
     f(
         "thermal.housing_oil_temperature",
@@ -315,6 +331,63 @@ pub const FIELDS: &[Field] = &[
         "from the journal's heat balance",
         "[−20, 250]",
         "the journal's surface temperature, if known (else no net heat into the journal)",
+    ),
+    f(
+        "thermal.pad_deformation",
+        "",
+        Optional,
+        "false",
+        "true, false",
+        "true: the pads' thermal bow, elastic bending (curved beam on its pivot) and free expansion, and the journal's and shell's thermal growth, fed back into the film; needs `pad_thickness`",
+    ),
+    f(
+        "thermal.pad_elastic_modulus",
+        "Pa",
+        When("`thermal.pad_deformation` is true"),
+        "2.07e11",
+        "[1e9, 1e12]",
+        "pads' Young's modulus (steel)",
+    ),
+    f("thermal.pad_poisson_ratio", "", When("`thermal.pad_deformation` is true"), "0.3", "[0, 0.49]", "pads' Poisson's ratio (plane strain)"),
+    f(
+        "thermal.pad_expansion",
+        "1/K",
+        When("`thermal.pad_deformation` is true"),
+        "1.17e-5",
+        "[0, 1e-4]",
+        "pads' linear thermal expansion coefficient (carbon steel)",
+    ),
+    f(
+        "thermal.journal_expansion",
+        "1/K",
+        When("`thermal.pad_deformation` is true"),
+        "1.17e-5",
+        "[0, 1e-4]",
+        "journal's linear thermal expansion coefficient",
+    ),
+    f(
+        "thermal.shell_expansion",
+        "1/K",
+        When("`thermal.pad_deformation` is true"),
+        "1.17e-5",
+        "[0, 1e-4]",
+        "shell's (pad carrier's) linear thermal expansion coefficient",
+    ),
+    f(
+        "thermal.reference_temperature",
+        "°C",
+        When("`thermal.pad_deformation` is true"),
+        "20",
+        "[−50, 100]",
+        "the temperature at which the clearances are the given (cold) ones",
+    ),
+    f(
+        "thermal.shell_temperature",
+        "°C",
+        When("`thermal.pad_deformation` is true"),
+        "`housing_oil_temperature`, else the supply temperature",
+        "[−20, 200]",
+        "the shell's temperature (its growth moves the pivots outward)",
     ),
 ];
 
@@ -342,7 +415,9 @@ mod tests {
                        "unbalance": 0, "cross_coupling": 0 },
             "thermal": { "lubricant": "ISO VG 32", "kinematic_viscosity": [[40, 32], [100, 5.4]], "specific_heat": 2000,
                          "supply_temperature": 45, "mixing": 0.8, "supply_flow": 1e-4, "pad_conductivity": 50, "oil_conductivity": 0.13,
-                         "pad_convection": 75, "housing_oil_temperature": 45, "journal_temperature": 60 }
+                         "pad_convection": 75, "pad_side_convection": 75, "pad_end_convection": 75, "housing_oil_temperature": 45, "journal_temperature": 60,
+                         "pad_deformation": true, "pad_elastic_modulus": 2.07e11, "pad_poisson_ratio": 0.3, "pad_expansion": 1.17e-5,
+                         "journal_expansion": 1.17e-5, "shell_expansion": 1.17e-5, "reference_temperature": 20, "shell_temperature": 45 }
         })
     }
 

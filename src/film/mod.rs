@@ -165,6 +165,11 @@ pub struct PadFilm {
     /// Their mean along the arc (the pad's nominal Reynolds number uses it).
     visc_mean: f64,
     visc_node: Vec<f64>,
+    /// The pad's deformation (thermal and elastic) and the hot clearances' change of the film
+    /// thickness, over Cp, at the θ-faces and nodes (empty: the rigid, cold film). Frozen in the
+    /// perturbations: the coefficients are those of the deformed film.
+    deform_face: Vec<f64>,
+    deform_node: Vec<f64>,
     /// Eigenvalue of −∂²/∂z̄² for each odd sine mode, its weight in a z-uniform load, and its
     /// axial integral; `sines[k·m + j − 1]` = sin(k' π j / nz), k' = 2k + 1.
     eig: Vec<f64>,
@@ -268,6 +273,8 @@ impl PadFilm {
             visc_face: vec![1.0; n + 1],
             visc_mean: 1.0,
             visc_node: vec![1.0; n],
+            deform_face: Vec::new(),
+            deform_node: Vec::new(),
             eig,
             beta,
             zeta,
@@ -336,6 +343,38 @@ impl PadFilm {
         self.visc_face.copy_from_slice(faces);
         self.visc_mean = faces.iter().sum::<f64>() / faces.len() as f64;
         self.visc_node.copy_from_slice(nodes);
+    }
+
+    /// Add `faces` (`n + 1` values) and `nodes` (`n`) [m] to the film thickness (the pad's
+    /// deformation and the hot clearances, see [`crate::thermal`]); it holds for the following
+    /// solves, frozen in their perturbations.
+    pub fn set_deformation(&mut self, faces: &[f64], nodes: &[f64]) {
+        assert!(faces.len() == self.n + 1 && nodes.len() == self.n, "deformation at the film's faces and nodes");
+        self.deform_face = faces.iter().map(|d| d / self.cp).collect();
+        self.deform_node = nodes.iter().map(|d| d / self.cp).collect();
+    }
+
+    /// Back to the rigid, cold film.
+    pub fn clear_deformation(&mut self) {
+        self.deform_face.clear();
+        self.deform_node.clear();
+    }
+
+    /// The film thickness's deformation term [m] at the faces and nodes (`None`: rigid).
+    pub fn deformation(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+        if self.deform_face.is_empty() {
+            return None;
+        }
+        let d = |v: &[f64]| v.iter().map(|x| x * self.cp).collect();
+        Some((d(&self.deform_face), d(&self.deform_node)))
+    }
+
+    /// The film's outward force on the pad per radian of arc [N/rad] at the interior nodes, from the
+    /// last solve: R ∫ p dz.
+    pub(crate) fn line_load(&self) -> Vec<f64> {
+        let mut col = vec![0.0; self.n];
+        axial_integral_field(self.n, self.m, self.dz, &self.field, &mut col);
+        col.iter().map(|v| v * self.force_scale).collect()
     }
 
     /// Let a full film fall down to `margin` [Pa] below the groove pressure before it cavitates
@@ -438,15 +477,17 @@ impl PadFilm {
         let hy = s.y / self.cp;
         let hxi = s.pivot / self.cp;
         let hd = rpiv_cp * s.tilt;
-        let film = |bs: &Basis, k: usize| {
+        // The one place h is formed: the rigid pad's film plus the deformation term.
+        let film = |bs: &Basis, deform: &[f64], k: usize| {
             1.0 - pm * bs.cos_p[k] - hx * bs.cos_t[k] - hy * bs.sin_t[k] + hxi * bs.cos_p[k] - hd * bs.sin_p[k]
+                + deform.get(k).copied().unwrap_or(0.0)
         };
         // The pad's intermittency from its nominal Reynolds number ρ Ω R Cp / μ at its mean
         // viscosity (see [`crate::flow`]): independent of the film's shape.
         let (gamma, _) = self.flow.intermittency(self.flow.reynolds(self.cp, omega / self.visc_mean));
         self.gamma = gamma;
         for f in 0..=n {
-            self.h_face[f] = film(&self.face, f);
+            self.h_face[f] = film(&self.face, &self.deform_face, f);
         }
         // Conductances and, for the perturbations, their derivatives d(g h̄³)/dh̄ (computed once
         // here: the turbulent flow factors cost two powers each). A viscosity ratio μ̄ divides the
@@ -461,7 +502,7 @@ impl PadFilm {
         let (vx, vy) = (s.vx / self.cp, s.vy / self.cp);
         let (vxi, vd) = (s.pivot_rate / self.cp, rpiv_cp * s.tilt_rate);
         for i in 0..n {
-            let h = film(&self.node, i);
+            let h = film(&self.node, &self.deform_node, i);
             self.h_node[i] = h;
             let mu = self.visc_node[i];
             let g = self.flow.factors(h * self.cp, omega / mu, gamma);

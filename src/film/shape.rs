@@ -63,6 +63,22 @@ impl PadFilm {
         let (c0, a, b) = self.film_shape(s);
         let (pl, pt) = (self.pad.phi_leading(), self.pad.phi_trailing());
         let h = |phi: f64| c0 - a * phi.cos() - b * phi.sin();
+        if !self.deform_face.is_empty() {
+            // A deformed film: its thickness at the faces and nodes (the edges take the end faces'
+            // deformation), where the solver sees it.
+            let (pp, cpv) = (self.pad.pivot_angle, self.cp);
+            let nf = self.deform_face.len();
+            let mut hmin = h(pl) + self.deform_face[0];
+            hmin = hmin.min(h(pt) + self.deform_face[nf - 1]);
+            let lead = self.pad.leading_edge();
+            for (f, d) in self.deform_face.iter().enumerate() {
+                hmin = hmin.min(h(lead + (f as f64 + 0.5) * self.dtheta - pp) + d);
+            }
+            for (i, d) in self.deform_node.iter().enumerate() {
+                hmin = hmin.min(h(lead + (i as f64 + 1.0) * self.dtheta - pp) + d);
+            }
+            return hmin * cpv;
+        }
         let mut hmin = h(pl).min(h(pt));
         let star = b.atan2(a);
         for cand in [star - 2.0 * std::f64::consts::PI, star, star + 2.0 * std::f64::consts::PI] {

@@ -22,6 +22,11 @@ pub(crate) struct PadHeat {
     /// Into the pad, as its back and sides give it to the oil (from its temperature field) [W].
     pub heat_to_pad: f64,
     pub heat_to_journal: f64,
+    /// The pad's temperature rise above the oil around it at every node of its conduction grid
+    /// (column by column, surface first) [K].
+    pub field: Vec<f64>,
+    /// Nodes per column of `field`.
+    pub rows: usize,
 }
 
 /// Each pad's conductor, built once per equilibrium (the geometry does not change).
@@ -38,8 +43,8 @@ pub(crate) fn conductors(model: &BearingModel, c: &Conduction) -> Result<Vec<Pad
                 arc: f.pad().arc,
                 conductivity: c.pad_conductivity,
                 back: c.convection,
-                sides: c.convection,
-                ends: c.convection,
+                sides: c.side_convection,
+                ends: c.end_convection,
             };
             PadConductor::new(&solid, f.arc_positions().1.len())
         })
@@ -94,6 +99,8 @@ pub(crate) fn pass(
                 heat_to_oil: heat_to_oil(&film, &t),
                 heat_to_pad: cond.heat_to_oil(&field),
                 heat_to_journal: into_journal,
+                rows: cond.rows(),
+                field,
             }
         })
         .collect();

@@ -19,14 +19,23 @@
 //!   → flows and dissipation → temperatures, until no temperature changes by more than
 //!   [`TOLERANCE`]. The equilibrium, coefficients and every later use of the films (time domain,
 //!   FMU) are at the converged field, frozen: a transient does not change it.
+//! - **Deformation** (`thermal.pad_deformation`, [`deformation`]): each pass also gives every
+//!   pad's thermal bow, elastic bending and free expansion and the journal's and shell's growth
+//!   from the last equilibrium's pressures and the new temperatures; the sum is the films'
+//!   deformation term for the next equilibrium. The fixed point (accelerated as one) is over the
+//!   temperatures and the deformation together (µm, to the same [`TOLERANCE`]); the
+//!   coefficients are those of the converged, deformed films, the deformation frozen in their
+//!   perturbations (as Ettles 1980 and ROSS do: it follows the load slowly, by heat, and the
+//!   elastic part is a few percent of it).
 
 mod conduction;
 mod coupled;
+pub mod deformation;
 pub use conduction::{PadConductor, PadSolid, RADIAL_INTERVALS};
 
 use crate::error::SolveError;
 use crate::film::CellFlows;
-pub use crate::lubricant::{Lubricant, PadTemperatures, ThermalModel, Walther};
+pub use crate::lubricant::{Deformation, Lubricant, PadDeformation, PadTemperatures, ThermalModel, Walther};
 use crate::model::BearingModel;
 use crate::statics::{Equilibrium, OperatingPoint, mechanical_equilibrium, mechanical_equilibrium_from};
 
@@ -193,6 +202,78 @@ pub fn oil_balance(eq: &Equilibrium, thermal: &ThermalModel) -> Option<OilBalanc
     })
 }
 
+/// The adiabatic model's journal temperature for the deformation: the mean film temperature.
+fn mean_film_temperature(profiles: &[Profile]) -> f64 {
+    profiles.iter().map(|p| p.nodes.iter().sum::<f64>() / p.nodes.len() as f64).sum::<f64>() / profiles.len() as f64
+}
+
+/// One pass of the deformation model ([`deformation`]): every pad's film deformation term at its
+/// faces and nodes [m] and what it reports, from the films' last solve (their pressures) and the
+/// temperatures `profiles` (with conduction: the pads' fields and the journal's temperature in
+/// `walls`).
+fn deformation_pass(
+    model: &BearingModel,
+    thermal: &ThermalModel,
+    d: &Deformation,
+    profiles: &[Profile],
+    walls: Option<&(Vec<coupled::PadHeat>, f64)>,
+) -> (Vec<(Vec<f64>, Vec<f64>)>, Vec<PadDeformation>) {
+    use deformation::{PadBeam, PadState, journal_growth, pad_displacement, shell_growth, through_thickness};
+    let b = &model.bearing;
+    let beam = PadBeam { surface_radius: b.radius + b.clearance, thickness: b.pad_thickness, length: b.length };
+    let tj = match walls {
+        Some((_, tj)) => *tj,
+        None => mean_film_temperature(profiles),
+    };
+    let uj = journal_growth(d, b.radius, tj);
+    let us = shell_growth(d, beam.pivot_radius());
+    let t_oil = thermal.conduction.map(|c| c.housing_oil_temperature).unwrap_or(thermal.supply_temperature);
+    let mut terms = Vec::with_capacity(model.films.len());
+    let mut report = Vec::with_capacity(model.films.len());
+    for (k, film) in model.films.iter().enumerate() {
+        let pad = film.pad();
+        let (faces, nodes) = film.arc_positions();
+        let (pl, pt) = (pad.phi_leading(), pad.phi_trailing());
+        let n = nodes.len();
+        let edges = |inner: Vec<f64>, first: f64, last: f64| -> Vec<f64> {
+            std::iter::once(first).chain(inner).chain(std::iter::once(last)).collect()
+        };
+        let phi = edges(nodes.iter().map(|x| x + pl).collect(), pl, pt);
+        let load = edges(film.line_load(), 0.0, 0.0);
+        let (gradient, mean) = match walls {
+            Some((heat, _)) => {
+                let h = &heat[k];
+                let cols: Vec<(f64, f64)> = h.field.chunks(h.rows).map(through_thickness).collect();
+                let w = |c: usize| if c == 0 || c == n - 1 { 1.5 } else { 1.0 };
+                let mean = (0..n).map(|c| w(c) * cols[c].1).sum::<f64>() / (0..n).map(w).sum::<f64>();
+                let g: Vec<f64> = cols.iter().map(|c| c.0).collect();
+                (edges(g, cols[0].0, cols[n - 1].0), t_oil + mean)
+            }
+            None => (vec![0.0; n + 2], profiles[k].nodes.iter().sum::<f64>() / n as f64),
+        };
+        let state = PadState { phi: &phi, load: &load, gradient: &gradient, mean_temperature: mean };
+        let at: Vec<f64> =
+            faces.iter().chain(&nodes).map(|x| x + pl).chain([pl, pt, 0.0]).collect();
+        let disp = pad_displacement(&beam, d, &state, &at);
+        let dh = |i: usize| us * at[i].cos() - uj + disp.total(i);
+        terms.push(((0..=n).map(dh).collect(), (n + 1..2 * n + 1).map(dh).collect()));
+        let pivot = at.len() - 1;
+        let at_pivot = disp.total(pivot);
+        let (worst, crown) = (0..at.len())
+            .map(|i| (i, disp.total(i) - at_pivot))
+            .fold((pivot, 0.0), |a, c| if c.1 > a.1 { c } else { a });
+        report.push(PadDeformation {
+            crown,
+            thermal_bow: disp.bow[worst],
+            elastic: disp.elastic[worst],
+            hot_clearance: b.clearance * (1.0 - pad.preload) + us - uj + at_pivot,
+            journal_growth: uj,
+            shell_growth: us,
+        });
+    }
+    (terms, report)
+}
+
 /// Static equilibrium at the converged temperature field (see the module docs), starting from
 /// `start` (or cold). The films keep the converged viscosity profile.
 pub fn thermal_equilibrium(
@@ -215,6 +296,7 @@ pub fn thermal_equilibrium(
         None => {
             for f in &mut model.films {
                 f.clear_viscosity_ratios();
+                f.clear_deformation();
             }
             mechanical_equilibrium(model, op)?
         }
@@ -245,10 +327,33 @@ pub fn thermal_equilibrium(
     };
     let mut walls: Option<(Vec<coupled::PadHeat>, f64)> = None;
     let mut x = stack(&profiles);
+    // With deformation the unknowns go on with every pad's deformation term at its faces and
+    // nodes [µm], from the films' (a warm start's, or zero).
+    let temperatures = x.len();
+    let deform = thermal.deformation;
+    if deform.is_some() {
+        for f in &model.films {
+            let n = f.arc_positions().1.len();
+            match f.deformation() {
+                Some((a, b)) => x.extend(a.iter().chain(&b).map(|v| v * 1e6)),
+                None => x.extend(std::iter::repeat_n(0.0, 2 * n + 1)),
+            }
+        }
+    }
+    let mut deformed: Vec<PadDeformation> = Vec::new();
     let mut accel = Anderson::new(ANDERSON_DEPTH);
     let mut last_change = f64::INFINITY;
     for iteration in 0..MAX_ITERATIONS {
         unstack(&x, &mut profiles);
+        if deform.is_some() {
+            let mut k = temperatures;
+            for f in &mut model.films {
+                let n = f.arc_positions().1.len();
+                let um = |v: &[f64]| -> Vec<f64> { v.iter().map(|u| u * 1e-6).collect() };
+                f.set_deformation(&um(&x[k..k + n + 1]), &um(&x[k + n + 1..k + 2 * n + 1]));
+                k += 2 * n + 1;
+            }
+        }
         // Viscosity along each pad from its profile, then the mechanical equilibrium.
         for (film, p) in model.films.iter_mut().zip(&profiles) {
             let ratio = |t: &f64| lub.viscosity(*t) / mu_ref;
@@ -285,10 +390,17 @@ pub fn thermal_equilibrium(
                 march(&cells[k], &couette, inlets[k], rho_c, &mut next[k]);
             }
         }
-        let g = stack(&next);
+        let mut g = stack(&next);
+        if let Some(d) = &deform {
+            let (terms, report) = deformation_pass(model, thermal, d, &next, walls.as_ref());
+            for (a, b) in &terms {
+                g.extend(a.iter().chain(b).map(|v| v * 1e6));
+            }
+            deformed = report;
+        }
         let change = g.iter().zip(&x).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         last_change = change;
-        let hottest = g.iter().cloned().fold(f64::MIN, f64::max);
+        let hottest = g[..temperatures].iter().cloned().fold(f64::MIN, f64::max);
         if !(hottest <= MAX_TEMPERATURE) {
             return Err(SolveError::NoConvergence {
                 what: format!(
@@ -318,6 +430,7 @@ pub fn thermal_equilibrium(
                     journal: None,
                     fresh_flow: mixed[k].1,
                     groove_flow: mixed[k].2,
+                    deformation: deformed.get(k).copied(),
                 };
                 match &walls {
                     Some((heat, tj)) => {
@@ -343,7 +456,7 @@ pub fn thermal_equilibrium(
         }
         x = accel.next(&x, &g);
         // Keep the iterate where the viscosity law holds (an extrapolation may overshoot).
-        for v in &mut x {
+        for v in &mut x[..temperatures] {
             *v = v.clamp(thermal.supply_temperature - 50.0, MAX_TEMPERATURE);
         }
     }

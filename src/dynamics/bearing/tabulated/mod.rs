@@ -195,6 +195,13 @@ impl TabulatedBearing {
         grid: TableGrid,
         store: Arc<dyn TableStore>,
     ) -> Result<Self, SolveError> {
+        if model.films.iter().any(|f| f.deformation().is_some()) {
+            return Err(SolveError::Invalid(crate::error::InputError::new(
+                "thermal.pad_deformation",
+                true,
+                "false with the tabulated film model (its tables are of a rigid pad's film shape): use the exact one",
+            )));
+        }
         let params = PadParams::of(&model.bearing);
         // Pads whose films are the same up to their pivot angle share a table (the table is in
         // the pad frame and independent of the preload, which only shifts a).
