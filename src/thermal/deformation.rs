@@ -87,15 +87,34 @@ fn integrate(xs: &[f64], ys: &[f64], a: f64, b: f64, kernel: impl Fn(f64) -> f64
 
 /// Outward displacement w [m] of the surface at the angles `at` (from the pivot, signed [rad]) of a
 /// beam with axis radius `rho` clamped at φ = 0, whose curvature decreases by the linear
-/// interpolant of `kappa` [1/m] at the ascending angles `phi` (see the module docs).
+/// interpolant of `kappa` [1/m] at the ascending angles `phi` (see the module docs). Each half is
+/// integrated on its own samples (one at the pivot itself is left out), its value at the pivot
+/// extrapolated from its two nearest (the two halves' bending moments differ there: κ jumps).
 pub fn bending(rho: f64, phi: &[f64], kappa: &[f64], at: &[f64]) -> Vec<f64> {
+    let side = |positive: bool| -> (Vec<f64>, Vec<f64>) {
+        let mut pts: Vec<(f64, f64)> = phi
+            .iter()
+            .zip(kappa)
+            .filter(|(x, _)| if positive { **x > 0.0 } else { **x < 0.0 })
+            .map(|(x, k)| (x.abs(), *k))
+            .collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let at_pivot = match pts.len() {
+            0 => 0.0,
+            1 => pts[0].1,
+            _ => {
+                let ((x0, k0), (x1, k1)) = (pts[0], pts[1]);
+                k0 - x0 * (k1 - k0) / (x1 - x0)
+            }
+        };
+        std::iter::once((0.0, at_pivot)).chain(pts).unzip()
+    };
+    let (pos, neg) = (side(true), side(false));
     at.iter()
         .map(|&x| {
-            if x >= 0.0 {
-                rho * rho * integrate(phi, kappa, 0.0, x, |t| (x - t).sin())
-            } else {
-                rho * rho * integrate(phi, kappa, x, 0.0, |t| (t - x).sin())
-            }
+            let (xs, ks) = if x >= 0.0 { &pos } else { &neg };
+            let a = x.abs();
+            rho * rho * integrate(xs, ks, 0.0, a, |t| (a - t).sin())
         })
         .collect()
 }
@@ -156,6 +175,23 @@ pub fn pad_displacement(beam: &PadBeam, d: &Deformation, s: &PadState, at: &[f64
         elastic: bending(rho, s.phi, &elastic, at),
         expansion: at.iter().map(|x| grow * (beam.surface_radius - beam.pivot_radius() * x.cos())).collect(),
     }
+}
+
+/// A pad's film deformation term Δh [m] at the angles `at` from its pivot, with the journal at
+/// `tj` [°C] (radius `r`): the shell's growth u_s cos φ, less the journal's u_j, plus the pad's own
+/// displacement; and that displacement's parts.
+pub fn film_deformation(
+    beam: &PadBeam,
+    d: &Deformation,
+    s: &PadState,
+    r: f64,
+    tj: f64,
+    at: &[f64],
+) -> (Vec<f64>, Displacement) {
+    let disp = pad_displacement(beam, d, s, at);
+    let (us, uj) = (shell_growth(d, beam.pivot_radius()), journal_growth(d, r, tj));
+    let dh = at.iter().enumerate().map(|(i, x)| us * x.cos() - uj + disp.total(i)).collect();
+    (dh, disp)
 }
 
 /// The journal's radial growth [m] at temperature `tj` [°C], radius `r`.

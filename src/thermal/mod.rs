@@ -218,7 +218,7 @@ fn deformation_pass(
     profiles: &[Profile],
     walls: Option<&(Vec<coupled::PadHeat>, f64)>,
 ) -> (Vec<(Vec<f64>, Vec<f64>)>, Vec<PadDeformation>) {
-    use deformation::{PadBeam, PadState, journal_growth, pad_displacement, shell_growth, through_thickness};
+    use deformation::{PadBeam, PadState, film_deformation, journal_growth, shell_growth, through_thickness};
     let b = &model.bearing;
     let beam = PadBeam { surface_radius: b.radius + b.clearance, thickness: b.pad_thickness, length: b.length };
     let tj = match walls {
@@ -254,9 +254,8 @@ fn deformation_pass(
         let state = PadState { phi: &phi, load: &load, gradient: &gradient, mean_temperature: mean };
         let at: Vec<f64> =
             faces.iter().chain(&nodes).map(|x| x + pl).chain([pl, pt, 0.0]).collect();
-        let disp = pad_displacement(&beam, d, &state, &at);
-        let dh = |i: usize| us * at[i].cos() - uj + disp.total(i);
-        terms.push(((0..=n).map(dh).collect(), (n + 1..2 * n + 1).map(dh).collect()));
+        let (dh, disp) = film_deformation(&beam, d, &state, b.radius, tj, &at);
+        terms.push((dh[..=n].to_vec(), dh[n + 1..2 * n + 1].to_vec()));
         let pivot = at.len() - 1;
         let at_pivot = disp.total(pivot);
         let (worst, crown) = (0..at.len())
