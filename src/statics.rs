@@ -500,10 +500,15 @@ fn solve_tilt(
     guess: f64,
 ) -> Result<(f64, PadLoads, bool), SolveError> {
     let pad = *film.pad();
-    let cp = film.clearance();
+    // A deformed film (thermal model) is bracketed as the rigid film nearest it: its deformation's
+    // least-squares part d0 + dc cos φ + ds sin φ shifts the clearance, the preload term and the
+    // tilt term; the rest (the crown's higher harmonics, a few per cent of Cp) the bracket ignores.
+    let [d0, dc, ds] = film.deformation_fit();
+    let cp = film.clearance() + d0;
     let rpiv = film.pivot_radius();
     let (e_r, e_t) = pivot_frame(film, x, y);
-    let mut e = cp * pad.preload + e_r - xi;
+    let e_t = e_t - ds;
+    let mut e = film.clearance() * pad.preload + e_r - xi - dc;
     if e.abs() < 1e-12 * cp {
         // Round-off of the pivot-frame projection: a pad exactly at zero effective preload.
         e = 0.0;

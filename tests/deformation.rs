@@ -411,3 +411,24 @@ fn bad_deformation_input_is_named() {
     let e = common::thermal_edit_error("fillon-1992-tehd.json", &on(json!({"pad_elastic_modulus": 5e5})));
     assert!(e.to_string().contains("500000"), "{e}");
 }
+
+#[test]
+fn deformed_unloaded_pads_find_their_tilt() {
+    // The tilt bracket of a deformed film is that of the rigid film nearest it (its deformation's
+    // fit by 1, cos φ, sin φ): without it the top pads of this bearing, whose deformation shifts
+    // their clearance and preload by a tenth of Cp, ended with "moment changes sign without a
+    // root" for a given journal temperature or stiffer pads.
+    for edit in [json!({"journal_temperature": 58.0}), json!({"pad_elastic_modulus": 1e12})] {
+        let b = example(ROSS, |v| {
+            for (k, x) in edit.as_object().unwrap() {
+                v["thermal"][k] = x.clone();
+            }
+        });
+        let eq = solve(&b, 900.0, ROSS_LOAD);
+        // The film forces on the journal balance the load (Fx + W = 0), the pads' moments vanish.
+        let net = (eq.pads.iter().map(|p| p.loads.fx).sum::<f64>() + ROSS_LOAD).abs();
+        let moment = eq.pads.iter().map(|p| p.loads.moment.abs()).fold(0.0, f64::max);
+        println!("{edit}: e {:.3e} m, {} thermal iterations, force residual {net:.2e} N, moment {moment:.1e} N m", eq.x.hypot(eq.y), eq.thermal_iterations);
+        assert!(net < 1e-6 * ROSS_LOAD && moment < 1e-6 * ROSS_LOAD * b.radius, "{net} {moment}");
+    }
+}

@@ -170,6 +170,8 @@ pub struct PadFilm {
     /// perturbations: the coefficients are those of the deformed film.
     deform_face: Vec<f64>,
     deform_node: Vec<f64>,
+    /// Its least-squares fit d0 + dc cos φ + ds sin φ over the faces and nodes [m].
+    deform_fit: [f64; 3],
     /// Eigenvalue of −∂²/∂z̄² for each odd sine mode, its weight in a z-uniform load, and its
     /// axial integral; `sines[k·m + j − 1]` = sin(k' π j / nz), k' = 2k + 1.
     eig: Vec<f64>,
@@ -275,6 +277,7 @@ impl PadFilm {
             visc_node: vec![1.0; n],
             deform_face: Vec::new(),
             deform_node: Vec::new(),
+            deform_fit: [0.0; 3],
             eig,
             beta,
             zeta,
@@ -352,12 +355,31 @@ impl PadFilm {
         assert!(faces.len() == self.n + 1 && nodes.len() == self.n, "deformation at the film's faces and nodes");
         self.deform_face = faces.iter().map(|d| d / self.cp).collect();
         self.deform_node = nodes.iter().map(|d| d / self.cp).collect();
+        // Normal equations of the fit over the faces and nodes (pad-frame cos φ, sin φ).
+        let mut ata = nalgebra::Matrix3::<f64>::zeros();
+        let mut atb = nalgebra::Vector3::<f64>::zeros();
+        let points = (self.face.cos_p.iter().zip(&self.face.sin_p).zip(faces))
+            .chain(self.node.cos_p.iter().zip(&self.node.sin_p).zip(nodes));
+        for ((c, s), d) in points {
+            let row = nalgebra::Vector3::new(1.0, *c, *s);
+            ata += row * row.transpose();
+            atb += row * *d;
+        }
+        let fit = ata.lu().solve(&atb).unwrap_or_else(nalgebra::Vector3::zeros);
+        self.deform_fit = [fit[0], fit[1], fit[2]];
+    }
+
+    /// The least-squares fit [d0, dc, ds] [m] of the deformation term by d0 + dc cos φ + ds sin φ
+    /// (φ from the pivot; zeros when rigid): the rigid film nearest the deformed one.
+    pub(crate) fn deformation_fit(&self) -> [f64; 3] {
+        self.deform_fit
     }
 
     /// Back to the rigid, cold film.
     pub fn clear_deformation(&mut self) {
         self.deform_face.clear();
         self.deform_node.clear();
+        self.deform_fit = [0.0; 3];
     }
 
     /// The film thickness's deformation term [m] at the faces and nodes (`None`: rigid).
