@@ -461,3 +461,36 @@ fn deformed_unloaded_pads_find_their_tilt() {
         assert!(net < 1e-6 * ROSS_LOAD && moment < 1e-6 * ROSS_LOAD * b.radius, "{net} {moment}");
     }
 }
+
+#[test]
+fn with_the_adiabatic_film_the_journal_is_at_the_mean_film_temperature_and_the_pads_do_not_bow() {
+    let b = example("fillon-1992-thd.json", |v| v["thermal"]["pad_deformation"] = json!(true));
+    let d = b.thermal.unwrap().deformation.unwrap();
+    let eq = solve(&b, 4000.0, 10000.0);
+    let temps: Vec<_> = eq.pads.iter().map(|p| p.thermal.unwrap()).collect();
+    let mean = temps.iter().map(|t| t.mean).sum::<f64>() / temps.len() as f64;
+    let uj = d.journal_expansion * b.radius * (mean - d.reference_temperature);
+    for (p, t) in eq.pads.iter().zip(&temps) {
+        let df = t.deformation.unwrap();
+        // The reported means are the fixed point's last iterate, the growth its image: within
+        // α R of the fixed point's tolerance.
+        assert!((df.journal_growth - uj).abs() < d.journal_expansion * b.radius * thermal::TOLERANCE, "{df:?}");
+        assert!(df.thermal_bow == 0.0 && df.crown > 0.0);
+        // The adiabatic march's balance is the film's mass balance: exact where the film is whole
+        // (asserted); where Swift–Stieber ruptures it the rigid film's own imbalance shows (1.3e-3
+        // on this rig's loaded pads at 4000 rpm rigid, 1.2e-3 deformed; not asserted here).
+        let err = t.heat_to_oil / p.flow.power_loss - 1.0;
+        let whole = (p.flow.imbalance / p.flow.inlet).abs() < 1e-12;
+        println!("heat to oil / P − 1 = {err:+.1e} (whole film: {whole}), journal growth {:.3} µm", df.journal_growth * 1e6);
+        assert!(!whole || err.abs() < 1e-9, "{err:e}");
+    }
+    // The pads deform: their thickness is needed.
+    let text =
+        std::fs::read_to_string(format!("{}/examples/fillon-1992-thd.json", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v.as_object_mut().unwrap().remove("pad_thickness");
+    v["thermal"]["pad_deformation"] = json!(true);
+    let e = BearingConfig::from_json(&v.to_string()).unwrap().validate().unwrap_err();
+    assert_eq!(e.field, "pad_thickness", "{e}");
+    assert!(e.to_string().contains("thermal.pad_deformation"), "{e}");
+}
