@@ -92,12 +92,15 @@ fn benches(c: &mut Criterion) {
         shell_temperature: 45.0,
     });
     let mut deformed = BearingModel::new(deformed_bearing);
-    c.bench_function("TEHD (conduction + deformation) equilibrium + 30-frequency sweep, 5-pad LBP 7000 rpm, 40x20", |b| {
-        b.iter(|| {
-            let e = equilibrium(&mut deformed, black_box(&op)).unwrap();
-            black_box(e.coefficients(&deformed, &ratios))
-        })
-    });
+    c.bench_function(
+        "TEHD (conduction + deformation) equilibrium + 30-frequency sweep, 5-pad LBP 7000 rpm, 40x20",
+        |b| {
+            b.iter(|| {
+                let e = equilibrium(&mut deformed, black_box(&op)).unwrap();
+                black_box(e.coefficients(&deformed, &ratios))
+            })
+        },
+    );
     let mut tehd = BearingModel::new(tehd_bearing);
     c.bench_function("TEHD (conduction) equilibrium + 30-frequency sweep, 5-pad LBP 7000 rpm, 40x20", |b| {
         b.iter(|| {

@@ -105,13 +105,14 @@ fn a_free_thermal_bow_is_its_closed_form() {
         let s = PadState { phi: &phi, load: &zero, gradient: &grad, mean_temperature: d.reference_temperature };
         let disp = pad_displacement(&beam, &d, &s, &phi);
         let k = d.pad_expansion * dt / t;
-        let worst = phi
-            .iter()
-            .zip(&disp.bow)
-            .map(|(x, w)| (w - rho * rho * k * (1.0 - x.cos())).abs())
-            .fold(0.0, f64::max);
+        let worst =
+            phi.iter().zip(&disp.bow).map(|(x, w)| (w - rho * rho * k * (1.0 - x.cos())).abs()).fold(0.0, f64::max);
         let tip = rho * rho * k * (1.0 - half.cos());
-        println!("Rp {rp} m: edge {:.4e} m, closed form {tip:.4e} m, worst error {:.1e} of it", disp.bow[400], worst / tip);
+        println!(
+            "Rp {rp} m: edge {:.4e} m, closed form {tip:.4e} m, worst error {:.1e} of it",
+            disp.bow[400],
+            worst / tip
+        );
         assert!(worst < 1e-5 * tip, "{worst:e}");
         if rp > 1.0 {
             let s_arc = rho * half;
@@ -239,7 +240,10 @@ fn the_deformed_equilibrium_is_mesh_converged() {
         (eq.x.hypot(eq.y), peak)
     };
     let (coarse, fine, finer) = (at(20, 10), at(40, 20), at(80, 40));
-    println!("e: {:.4e} {:.4e} {:.4e} m; peak {:.3} {:.3} {:.3} °C", coarse.0, fine.0, finer.0, coarse.1, fine.1, finer.1);
+    println!(
+        "e: {:.4e} {:.4e} {:.4e} m; peak {:.3} {:.3} {:.3} °C",
+        coarse.0, fine.0, finer.0, coarse.1, fine.1, finer.1
+    );
     // The example's 40 × 20 grid within 0.5 % of the 80 × 40 one, and closer to it than 20 × 10.
     assert!((fine.0 / finer.0 - 1.0).abs() < 5e-3);
     assert!((fine.0 - finer.0).abs() < (coarse.0 - finer.0).abs());
@@ -457,7 +461,11 @@ fn deformed_unloaded_pads_find_their_tilt() {
         // The film forces on the journal balance the load (Fx + W = 0), the pads' moments vanish.
         let net = (eq.pads.iter().map(|p| p.loads.fx).sum::<f64>() + ROSS_LOAD).abs();
         let moment = eq.pads.iter().map(|p| p.loads.moment.abs()).fold(0.0, f64::max);
-        println!("{edit}: e {:.3e} m, {} thermal iterations, force residual {net:.2e} N, moment {moment:.1e} N m", eq.x.hypot(eq.y), eq.thermal_iterations);
+        println!(
+            "{edit}: e {:.3e} m, {} thermal iterations, force residual {net:.2e} N, moment {moment:.1e} N m",
+            eq.x.hypot(eq.y),
+            eq.thermal_iterations
+        );
         assert!(net < 1e-6 * ROSS_LOAD && moment < 1e-6 * ROSS_LOAD * b.radius, "{net} {moment}");
     }
 }
@@ -481,7 +489,10 @@ fn with_the_adiabatic_film_the_journal_is_at_the_mean_film_temperature_and_the_p
         // on this rig's loaded pads at 4000 rpm rigid, 1.2e-3 deformed; not asserted here).
         let err = t.heat_to_oil / p.flow.power_loss - 1.0;
         let whole = (p.flow.imbalance / p.flow.inlet).abs() < 1e-12;
-        println!("heat to oil / P − 1 = {err:+.1e} (whole film: {whole}), journal growth {:.3} µm", df.journal_growth * 1e6);
+        println!(
+            "heat to oil / P − 1 = {err:+.1e} (whole film: {whole}), journal growth {:.3} µm",
+            df.journal_growth * 1e6
+        );
         assert!(!whole || err.abs() < 1e-9, "{err:e}");
     }
     // The pads deform: their thickness is needed.

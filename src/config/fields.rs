@@ -348,7 +348,14 @@ pub const FIELDS: &[Field] = &[
         "[1e9, 1e12]",
         "pads' Young's modulus (steel)",
     ),
-    f("thermal.pad_poisson_ratio", "", When("`thermal.pad_deformation` is true"), "0.3", "[0, 0.49]", "pads' Poisson's ratio (plane strain)"),
+    f(
+        "thermal.pad_poisson_ratio",
+        "",
+        When("`thermal.pad_deformation` is true"),
+        "0.3",
+        "[0, 0.49]",
+        "pads' Poisson's ratio (plane strain)",
+    ),
     f(
         "thermal.pad_expansion",
         "1/K",

@@ -210,7 +210,15 @@ pub fn shell_growth(d: &Deformation, rpiv: f64) -> f64 {
 /// the mean.
 pub fn through_thickness(t: &[f64]) -> (f64, f64) {
     let nr = t.len() - 1;
-    let w = |j: usize| if j == 0 || j == nr { 1.0 } else if j % 2 == 1 { 4.0 } else { 2.0 };
+    let w = |j: usize| {
+        if j == 0 || j == nr {
+            1.0
+        } else if j % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        }
+    };
     let (mut m0, mut m1) = (0.0, 0.0);
     for (j, v) in t.iter().enumerate() {
         // y / t from the back.

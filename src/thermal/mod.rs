@@ -252,8 +252,7 @@ fn deformation_pass(
             None => (vec![0.0; n + 2], profiles[k].nodes.iter().sum::<f64>() / n as f64),
         };
         let state = PadState { phi: &phi, load: &load, gradient: &gradient, mean_temperature: mean };
-        let at: Vec<f64> =
-            faces.iter().chain(&nodes).map(|x| x + pl).chain([pl, pt, 0.0]).collect();
+        let at: Vec<f64> = faces.iter().chain(&nodes).map(|x| x + pl).chain([pl, pt, 0.0]).collect();
         let (dh, disp) = film_deformation(&beam, d, &state, b.radius, tj, &at);
         terms.push((dh[..=n].to_vec(), dh[n + 1..2 * n + 1].to_vec()));
         let pivot = at.len() - 1;
