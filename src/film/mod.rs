@@ -120,6 +120,13 @@ struct FilmProperties {
     /// Their mean along the arc (the pad's nominal Reynolds number uses it).
     visc_mean: f64,
     visc_node: Vec<f64>,
+    /// The pad's deformation (thermal and elastic) and the hot clearances' change of the film
+    /// thickness, over Cp, at the θ-faces and nodes (empty: the rigid, cold film). Frozen in the
+    /// perturbations: the coefficients are those of the deformed film.
+    deform_face: Vec<f64>,
+    deform_node: Vec<f64>,
+    /// Its least-squares fit d0 + dc cos φ + ds sin φ over the faces and nodes [m].
+    deform_fit: [f64; 3],
     /// How far below the groove pressure a full film may fall before it cavitates, in units of
     /// the field (0: the Reynolds condition p ≥ 0; see [`set_flooded_margin`](PadFilm::set_flooded_margin)).
     flooded_margin: f64,
@@ -183,6 +190,9 @@ impl PadFilm {
                 visc_face: vec![1.0; n + 1],
                 visc_mean: 1.0,
                 visc_node: vec![1.0; n],
+                deform_face: Vec::new(),
+                deform_node: Vec::new(),
+                deform_fit: [0.0; 3],
                 flooded_margin: 0.0,
             },
             last: LastSolve {
@@ -258,6 +268,60 @@ impl PadFilm {
         self.properties.visc_face.copy_from_slice(faces);
         self.properties.visc_mean = faces.iter().sum::<f64>() / faces.len() as f64;
         self.properties.visc_node.copy_from_slice(nodes);
+    }
+
+    /// Add `faces` (`n + 1` values) and `nodes` (`n`) [m] to the film thickness (the pad's
+    /// deformation and the hot clearances, see [`crate::thermal`]); it holds for the following
+    /// solves, frozen in their perturbations.
+    pub fn set_deformation(&mut self, faces: &[f64], nodes: &[f64]) {
+        assert!(
+            faces.len() == self.grid.n + 1 && nodes.len() == self.grid.n,
+            "deformation at the film's faces and nodes"
+        );
+        self.properties.deform_face = faces.iter().map(|d| d / self.grid.cp).collect();
+        self.properties.deform_node = nodes.iter().map(|d| d / self.grid.cp).collect();
+        // Normal equations of the fit over the faces and nodes (pad-frame cos φ, sin φ).
+        let mut ata = nalgebra::Matrix3::<f64>::zeros();
+        let mut atb = nalgebra::Vector3::<f64>::zeros();
+        let points = (self.grid.face.cos_p.iter().zip(&self.grid.face.sin_p).zip(faces))
+            .chain(self.grid.node.cos_p.iter().zip(&self.grid.node.sin_p).zip(nodes));
+        for ((c, s), d) in points {
+            let row = nalgebra::Vector3::new(1.0, *c, *s);
+            ata += row * row.transpose();
+            atb += row * *d;
+        }
+        let fit = ata.lu().solve(&atb).unwrap_or_else(nalgebra::Vector3::zeros);
+        self.properties.deform_fit = [fit[0], fit[1], fit[2]];
+    }
+
+    /// The least-squares fit [d0, dc, ds] [m] of the deformation term by d0 + dc cos φ + ds sin φ
+    /// (φ from the pivot; zeros when rigid): the rigid film nearest the deformed one.
+    pub(crate) fn deformation_fit(&self) -> [f64; 3] {
+        self.properties.deform_fit
+    }
+
+    /// Back to the rigid, cold film.
+    pub fn clear_deformation(&mut self) {
+        self.properties.deform_face.clear();
+        self.properties.deform_node.clear();
+        self.properties.deform_fit = [0.0; 3];
+    }
+
+    /// The film thickness's deformation term [m] at the faces and nodes (`None`: rigid).
+    pub fn deformation(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+        if self.properties.deform_face.is_empty() {
+            return None;
+        }
+        let d = |v: &[f64]| v.iter().map(|x| x * self.grid.cp).collect();
+        Some((d(&self.properties.deform_face), d(&self.properties.deform_node)))
+    }
+
+    /// The film's outward force on the pad per radian of arc [N/rad] at the interior nodes, from the
+    /// last solve: R ∫ p dz.
+    pub(crate) fn line_load(&self) -> Vec<f64> {
+        let mut col = vec![0.0; self.grid.n];
+        axial_integral_field(self.grid.n, self.grid.m, self.grid.dz, &self.last.field, &mut col);
+        col.iter().map(|v| v * self.grid.force_scale).collect()
     }
 
     /// Let a full film fall down to `margin` [Pa] below the groove pressure before it cavitates
@@ -463,9 +527,13 @@ impl PadFilm {
         let (gamma, _) =
             self.grid.flow.intermittency(self.grid.flow.reynolds(self.grid.cp, omega / self.properties.visc_mean));
         self.last.gamma = gamma;
+        // The one place h is formed: the rigid pad's film plus its deformation (thermal and
+        // elastic) and the hot clearances' change, if any.
+        let deformed = |d: &[f64], i: usize| d.get(i).copied().unwrap_or(0.0);
         let face = &self.grid.face;
         for f in 0..=n {
-            self.last.h_face[f] = shape::thickness(k.a, k.b, face.cos_p[f], face.sin_p[f]);
+            self.last.h_face[f] =
+                shape::thickness(k.a, k.b, face.cos_p[f], face.sin_p[f]) + deformed(&self.properties.deform_face, f);
         }
         // Conductances and, for the perturbations, their derivatives d(g h̄³)/dh̄ (computed once
         // here: the turbulent flow factors cost two powers each). A viscosity ratio μ̄ divides the
@@ -479,7 +547,8 @@ impl PadFilm {
         }
         let node = &self.grid.node;
         for i in 0..n {
-            let h = shape::thickness(k.a, k.b, node.cos_p[i], node.sin_p[i]);
+            let h =
+                shape::thickness(k.a, k.b, node.cos_p[i], node.sin_p[i]) + deformed(&self.properties.deform_node, i);
             self.last.h_node[i] = h;
             let mu = self.properties.visc_node[i];
             let g = self.grid.flow.factors(h * self.grid.cp, omega / mu, gamma);
