@@ -6,17 +6,20 @@
 //! model (pad DOFs kept) and the synchronous 8-coefficient model:
 //!
 //! (a) forced response to a small force on the journal rotating with the whirl at the first mode
-//!     (subsynchronous; the orbits are two-dimensional), and to an x force at 2 Ω
-//!     (supersynchronous): steady disk orbit;
+//!     (subsynchronous; the orbits are two-dimensional), to an x force at 2 Ω
+//!     (supersynchronous), and to a large rotating force at the first mode (KC's journal orbit at
+//!     15 % of the assembled clearance, where the nonlinear model departs from KC): steady disk
+//!     orbit;
 //! (b) stability near threshold: the cross-coupling Q between the KC and synchronous thresholds,
 //!     a small kick, and the growth or decay of the whirl.
 //!
 //! Run: `cargo run --release --example demonstration [OUTPUT_DIR]` (default `demonstration/`).
 //! With the `rerun` feature, `-- --rerun spawn|connect[=URL]|save=FILE.rrd` also records the
-//! subsynchronous case and the near-threshold case, the three models side by side with the
-//! Campbell diagram, the log decrement against cross-coupling and a summary
+//! subsynchronous, the large-amplitude and the near-threshold cases, the three models side by
+//! side with the journal's spectrum, the Campbell diagram, the log decrement against
+//! cross-coupling, kxx and bxx against the whirl frequency and a summary
 //! ([`tiltpad::rerun::comparison`]; one recording per case: `save=demo.rrd` writes
-//! `demo-subsynchronous.rrd` and `demo-threshold.rrd`):
+//! `demo-subsynchronous.rrd`, `demo-large.rrd` and `demo-threshold.rrd`):
 //! `cargo run --release --features rerun --example demonstration -- --rerun save=demo.rrd`.
 
 use nalgebra::Complex;
@@ -30,6 +33,9 @@ use tiltpad::palette::{model_colour, model_name};
 use tiltpad::{Bearing, OperatingPoint};
 
 const MODELS: [ModelKind; 3] = [ModelKind::Nonlinear, ModelKind::Kc, ModelKind::Synchronous];
+/// The large-amplitude case: KC's journal orbit as a fraction of the assembled clearance (at 0.3
+/// the nonlinear model's film falls below its limit).
+const FRACTION: f64 = 0.15;
 
 fn rgb(kind: ModelKind) -> RGBColor {
     let c = model_colour(kind);
@@ -144,6 +150,7 @@ fn write_comparison(
     summary: &str,
     q: Option<f64>,
     mode_hz: f64,
+    whirl_note: &str,
 ) -> Result<(), String> {
     use tiltpad::rerun::Target;
     use tiltpad::rerun::comparison::{Comparison, Plot, Run};
@@ -169,6 +176,7 @@ fn write_comparison(
         x_label: "speed [rpm]".into(),
         y_label: "damped frequency [Hz]".into(),
         series,
+        width: 100.0,
     };
     let mut series: Vec<(String, [u8; 3], Vec<[f64; 2]>)> = linear
         .log_decrement
@@ -186,6 +194,7 @@ fn write_comparison(
         x_label: "cross-coupling Q [kN/m]".into(),
         y_label: "least log decrement".into(),
         series,
+        width: 100.0,
     };
     // kxx and bxx against the whirl frequency: KC's curve, the synchronous constant, the first
     // mode and 1× marked.
@@ -203,10 +212,52 @@ fn write_comparison(
                 ("mode".into(), [200, 200, 200], hz(mode_hz)),
                 ("_1×".into(), [120, 120, 120], hz(linear.spin_hz)),
             ],
+            width: 100.0,
         }
     };
     let kxx = coefficient("kxx", "MN/m", &linear.kxx, linear.sync.0);
     let bxx = coefficient("bxx", "kN s/m", &linear.bxx, linear.sync.1);
+    // The journal's x spectrum over the last second (or the last half of the run): the nonlinear
+    // model's 2× and its mean shift, which no linear model has.
+    let end = states.iter().flat_map(|s| s.last()).map(|o| o.time).fold(0.0, f64::max);
+    let from = (end - 1.0).max(0.5 * end);
+    let f_max = (2.6 * mode_hz).max(1.2 * linear.spin_hz);
+    let mut series = Vec::new();
+    let mut means = Vec::new();
+    let spectra: Vec<_> = MODELS
+        .into_iter()
+        .zip(&states)
+        .map(|(kind, run)| {
+            let x: Vec<(f64, f64)> =
+                run.iter().filter(|o| o.time >= from).map(|o| (o.time, (o.journal[0] - eq.x) * 1e6)).collect();
+            (kind, spectrum(&x, f_max))
+        })
+        .collect();
+    let peak = spectra.iter().flat_map(|s| s.1.1.iter().map(|p| p[1])).fold(0.0, f64::max);
+    for (kind, (mean, pts)) in &spectra {
+        let pts: Vec<[f64; 2]> = pts.iter().map(|p| [p[0], p[1].max(1e-6 * peak).log10()]).collect();
+        series.push((model_name(*kind).to_string(), model_colour(*kind), pts));
+        means.push(format!("{} {mean:+.4} µm", model_name(*kind)));
+    }
+    let summary = format!(
+        "{summary}\n**Journal x spectrum** ({from:.1}–{end:.1} s, the plot at the bottom right): the mean shift \
+         from the static position, {}; only the nonlinear model has harmonics of the whirl (2×).\n",
+        means.join(", ")
+    );
+    let (lo, hi) = series
+        .iter()
+        .flat_map(|s| s.2.iter().map(|p| p[1]))
+        .fold((0.0f64, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    series.push(("_1× whirl".into(), [200, 200, 200], vec![[mode_hz, lo], [mode_hz, hi]]));
+    series.push(("2× whirl".into(), [200, 200, 200], vec![[2.0 * mode_hz, lo], [2.0 * mode_hz, hi]]));
+    series.push(("1× spin".into(), [120, 120, 120], vec![[linear.spin_hz, lo], [linear.spin_hz, hi]]));
+    let whirl_spectrum = Plot {
+        title: format!("journal x spectrum, {from:.1}–{end:.1} s"),
+        x_label: "frequency [Hz]".into(),
+        y_label: "log10 amplitude [µm], 0-peak".into(),
+        series,
+        width: 260.0,
+    };
     let runs: Vec<(Run, Vec<tiltpad::dynamics::Outputs>)> = MODELS.into_iter().map(Run::of).zip(states).collect();
     Comparison::write(
         &t,
@@ -216,9 +267,68 @@ fn write_comparison(
         Some(disk),
         scales,
         &runs,
-        &[("campbell", campbell), ("log_decrement", decrement), ("kxx", kxx), ("bxx", bxx)],
-        summary,
+        &[
+            ("spectrum", whirl_spectrum),
+            ("campbell", campbell),
+            ("log_decrement", decrement),
+            ("kxx", kxx),
+            ("bxx", bxx),
+        ],
+        &summary,
+        whirl_note,
     )
+}
+
+/// The 0-peak amplitude spectrum of uniformly sampled `x` [(t, value)] from 0 to `f_max` [Hz]
+/// (Hann window, at half the resolution 1/T), and the mean: (mean, [(f, amplitude)]).
+#[cfg(feature = "rerun")]
+fn spectrum(x: &[(f64, f64)], f_max: f64) -> (f64, Vec<[f64; 2]>) {
+    let n = x.len();
+    if n < 4 {
+        return (0.0, Vec::new());
+    }
+    let mean = x.iter().map(|p| p.1).sum::<f64>() / n as f64;
+    let t0 = x[0].0;
+    let span = x[n - 1].0 - t0;
+    let w: Vec<f64> = (0..n).map(|k| 0.5 - 0.5 * (2.0 * PI * k as f64 / (n - 1) as f64).cos()).collect();
+    let sw: f64 = w.iter().sum();
+    let df = 0.5 / span;
+    let bins = (f_max / df).ceil() as usize;
+    let pts = (0..=bins)
+        .map(|b| {
+            let f = b as f64 * df;
+            let c: Complex<f64> =
+                x.iter().zip(&w).map(|(p, w)| Complex::from_polar(w * (p.1 - mean), -2.0 * PI * f * (p.0 - t0))).sum();
+            [f, 2.0 * c.norm() / sw]
+        })
+        .collect();
+    (mean, pts)
+}
+
+/// The log decrement measured on a decaying (or growing) series [(t, x)]: the largest |x| in each
+/// `period` from `from` on, ln of it fitted by a straight line against the period's index; minus
+/// its slope (negative when the whirl grows).
+fn measured_log_decrement(trace: &[(f64, f64)], period: f64, from: f64) -> f64 {
+    let end = trace.last().map_or(0.0, |p| p.0);
+    let mut peaks = Vec::new();
+    let mut k = 0.0;
+    while from + (k + 1.0) * period <= end {
+        let (a, b) = (from + k * period, from + (k + 1.0) * period);
+        let m = trace.iter().filter(|p| p.0 >= a && p.0 < b).map(|p| p.1.abs()).fold(0.0, f64::max);
+        if m > 0.0 {
+            peaks.push([k, m.ln()]);
+        }
+        k += 1.0;
+    }
+    let n = peaks.len() as f64;
+    if n < 2.0 {
+        return f64::NAN;
+    }
+    let (sx, sy) = peaks.iter().fold((0.0, 0.0), |(a, b), p| (a + p[0], b + p[1]));
+    let (mx, my) = (sx / n, sy / n);
+    let (sxy, sxx) =
+        peaks.iter().fold((0.0, 0.0), |(a, b), p| (a + (p[0] - mx) * (p[1] - my), b + (p[0] - mx).powi(2)));
+    -sxy / sxx
 }
 
 /// Constant speed and static load, no other force.
@@ -353,11 +463,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // (a) forced response: a force rotating with the whirl at the first mode (the orbit is
     // two-dimensional), and an x force at 2 Ω.
     let f_mode = m_kc.frequency / (2.0 * PI);
-    let amplitude = 500.0;
+    let small = 500.0;
+    // The large-amplitude case: the force that drives KC's journal orbit to FRACTION of the smallest
+    // assembled clearance Cp (1 − m) of the pads, where the film is no longer linear.
+    let assembled = bearing.pads.iter().map(|p| bearing.clearance * (1.0 - p.preload)).fold(f64::INFINITY, f64::min);
+    let rotating_force = |a: f64| [Complex::new(a, 0.0), Complex::new(0.0, -a)];
+    let per_newton = frequency_response(&model, &eq, &rotor, ModelKind::Kc, 2.0 * PI * f_mode, rotating_force(1.0))?;
+    let large = (FRACTION * assembled / per_newton[0].norm().max(per_newton[1].norm())).round();
     let mut case_text = String::new();
-    for (label, f, rotating, file) in [
-        ("subsynchronous, rotating at the first mode", f_mode, true, "forced_subsynchronous.svg"),
-        ("supersynchronous, x at 2 Ω", 2.0 * omega / (2.0 * PI), false, "forced_supersynchronous.svg"),
+    let mut large_text = String::new();
+    for (label, f, rotating, file, amplitude, case) in [
+        (
+            "subsynchronous, rotating at the first mode",
+            f_mode,
+            true,
+            "forced_subsynchronous.svg",
+            small,
+            Some("subsynchronous"),
+        ),
+        ("supersynchronous, x at 2 Ω", 2.0 * omega / (2.0 * PI), false, "forced_supersynchronous.svg", small, None),
+        ("large amplitude, rotating at the first mode", f_mode, true, "forced_large.svg", large, Some("large")),
     ] {
         let mut harmonics = vec![HarmonicForce { axis: 0, amplitude, frequency: f, phase: 0.0 }];
         if rotating {
@@ -368,7 +493,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let journal = frequency_response(&model, &eq, &rotor, ModelKind::Kc, 2.0 * PI * f, force)?;
         let settle = if f < omega / (2.0 * PI) { 4.0 } else { 0.3 };
         let total = settle + 8.0 / f;
-        let mut recorder = Recorder::new(rotating && rerun_arg.is_some());
+        let mut recorder = Recorder::new(case.is_some() && rerun_arg.is_some());
         let mut traces = Vec::new();
         let mut orbits = Vec::new();
         for (run, kind) in MODELS.into_iter().enumerate() {
@@ -415,15 +540,35 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 minor * 1e6
             ));
         }
-        if rotating {
-            case_text = format!(
+        let journal_orbit = journal[0].norm().max(journal[1].norm());
+        let text = match case {
+            Some("subsynchronous") => format!(
                 "## This recording: forced response at the first mode\n\n{amplitude} N on the journal, rotating \
                  forward at {f:.1} Hz ({:.2} Ω). Steady disk orbit (semi-axes):\n\n| model | orbit | vs nonlinear |\n|---|---|---|\n{rows}\n\
                  The synchronous model evaluates the bearing at the running speed, not at the whirl: \
                  its damping at {:.2} Ω is wrong, and so is the resonant orbit.\n",
                 f / (omega / (2.0 * PI)),
                 f / (omega / (2.0 * PI)),
-            );
+            ),
+            Some(_) => format!(
+                "## This recording: a large forced orbit\n\n{amplitude:.0} N on the journal ({:.0} × the \
+                 subsynchronous case's), rotating forward at {f:.1} Hz ({:.2} Ω): by KC the journal orbit \
+                 reaches {:.1} µm, {:.0} % of the smallest assembled clearance ({:.1} µm). Steady disk orbit \
+                 (semi-axes):\n\n| model | orbit | vs nonlinear |\n|---|---|---|\n{rows}\n\
+                 The film's forces are no longer linear in the motion: the nonlinear model departs from KC, \
+                 which is its linearisation about the static equilibrium.\n",
+                amplitude / small,
+                f / (omega / (2.0 * PI)),
+                journal_orbit * 1e6,
+                100.0 * journal_orbit / assembled,
+                assembled * 1e6,
+            ),
+            None => String::new(),
+        };
+        match case {
+            Some("subsynchronous") => case_text = text.clone(),
+            Some(_) => large_text = text.clone(),
+            None => {}
         }
         plot(&out_dir.join(file), &format!("disk x, force at {f:.1} Hz ({label})"), &traces)?;
         #[cfg(feature = "rerun")]
@@ -433,11 +578,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 period: 1.0 / f,
                 trail: 64,
             };
-            let title = "subsynchronous forced response";
-            let text = format!("{summary}{case_text}");
+            let title = if case == Some("large") { "large forced orbit" } else { "subsynchronous forced response" };
+            let text = format!("{summary}{text}");
             write_comparison(
                 &target,
-                "subsynchronous",
+                case.unwrap_or("supersynchronous"),
                 title,
                 &bearing,
                 &eq,
@@ -448,10 +593,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 &text,
                 None,
                 f_mode,
+                "",
             )?;
         }
         #[cfg(not(feature = "rerun"))]
-        let _ = (journal, recorder);
+        let _ = (recorder, text);
     }
 
     // (b) stability near threshold.
@@ -461,6 +607,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut recorder = Recorder::new(rerun_arg.is_some());
     let mut traces = Vec::new();
     let mut rows = String::new();
+    let mut decrements = String::new();
     for (run, kind) in MODELS.into_iter().enumerate() {
         let mut r = rotor;
         r.cross_coupling = q;
@@ -482,8 +629,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let verdict = if end > start { "grows (unstable)" } else { "decays (stable)" };
         println!("      {:>12}: whirl envelope {start:.3} µm → {end:.3} µm over 2.6 s: {verdict}", model_name(kind));
         rows.push_str(&format!("| {} | {start:.2} µm | {end:.2} µm | {verdict} |\n", model_name(kind)));
+        // The log decrement measured on the disk's x series after the kick's transient, against the
+        // linear model's least stable mode at this Q (the nonlinear model's linearisation is KC).
+        let measured = measured_log_decrement(&trace, 1.0 / f_whirl, 0.5);
+        let linear_kind = if kind == ModelKind::Synchronous { ModelKind::Synchronous } else { ModelKind::Kc };
+        let predicted = modes(&model, &eq, &rotor, linear_kind, q)
+            .into_iter()
+            .filter(|m| m.frequency > 0.0)
+            .map(|m| m.log_decrement)
+            .fold(f64::INFINITY, f64::min);
+        println!(
+            "      {:>12}: measured log decrement {measured:+.4} (linear {}: {predicted:+.4})",
+            model_name(kind),
+            model_name(linear_kind)
+        );
+        decrements.push_str(&format!("| {} | {measured:+.4} | {predicted:+.4} |\n", model_name(kind)));
         traces.push((model_name(kind), rgb(kind), trace));
     }
+    let whirl_note = format!(
+        "| model | measured | linear |\n|---|---|---|\n{decrements}\n\
+         Measured on disk x from 0.5 s: ln of each whirl period's peak, fitted by a line."
+    );
+    #[cfg(not(feature = "rerun"))]
+    let _ = &whirl_note;
     plot(&out_dir.join("stability_near_threshold.svg"), &format!("disk x after a kick, Q = {q:.3e} N/m"), &traces)?;
     summary.push_str(&format!(
         "## This recording: a kick at Q = {q:.3e} N/m\n\nBetween the two thresholds: stable by the synchronous \
@@ -510,9 +678,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &summary,
             Some(q),
             f_whirl,
+            &whirl_note,
         )?;
     }
-    std::fs::write(out_dir.join("summary.md"), format!("{summary}\n{case_text}"))?;
+    std::fs::write(out_dir.join("summary.md"), format!("{summary}\n{case_text}\n{large_text}"))?;
     println!("\nplots and summary.md written to {}/", out_dir.display());
     Ok(())
 }

@@ -158,7 +158,7 @@ fn the_ros2_node_streams_to_rerun() {
     println!("{}", read_back(&rrd, "-", published, "nonlinear"));
 }
 
-/// The demonstration's two recordings (`cargo run --features rerun --example demonstration --
+/// The demonstration's three recordings (`cargo run --features rerun --example demonstration --
 /// --rerun save=...`), checked as a person would look at them (`rerun_demo_check.py`): every
 /// model's orbit spans both axes, the summary is there, no flat series and none for a quantity a
 /// model does not compute, the Campbell and log-decrement plots present. The example is built
@@ -185,7 +185,23 @@ fn the_demonstration_recordings_show_what_the_models_disagree_on() {
     let stdout = String::from_utf8_lossy(&run.stdout);
     assert!(run.status.success(), "{stdout}{}", String::from_utf8_lossy(&run.stderr));
     assert!(stdout.contains("decays (stable)") && stdout.contains("grows (unstable)"), "{stdout}");
-    let files: Vec<String> = ["subsynchronous", "threshold"]
+    // KC's steady orbit against the nonlinear model's: within 2 % in the small forced case, more
+    // than 5 % apart in the large one (the film is no longer linear in the motion).
+    let kc_change = |case: &str| -> f64 {
+        let part = stdout.split(case).nth(1).unwrap_or_else(|| panic!("no case {case}: {stdout}"));
+        let line = part.lines().find(|l| l.trim_start().starts_with("KC:")).unwrap();
+        line.split('(').nth(1).and_then(|t| t.split(" %").next()).and_then(|v| v.parse().ok()).unwrap()
+    };
+    let (small, large) = (kc_change("(a) subsynchronous"), kc_change("(a) large amplitude"));
+    assert!(small.abs() < 2.0 && large.abs() > 5.0, "KC vs nonlinear: {small} %, {large} %\n{stdout}");
+    // The measured log decrements agree with the linear models' in sign and within 20 %.
+    for line in stdout.lines().filter(|l| l.contains("measured log decrement")) {
+        let number = |t: &str| -> f64 { t.trim().trim_end_matches(')').parse().unwrap_or(f64::NAN) };
+        let measured = number(line.split("decrement ").nth(1).and_then(|t| t.split(' ').next()).unwrap_or(""));
+        let linear = number(line.rsplit(": ").next().unwrap_or(""));
+        assert!(measured * linear > 0.0 && (measured / linear - 1.0).abs() < 0.2, "{line}");
+    }
+    let files: Vec<String> = ["subsynchronous", "large", "threshold"]
         .iter()
         .map(|c| dir.join(format!("demo-{c}.rrd")).display().to_string())
         .collect();

@@ -11,12 +11,17 @@
 //! - `bearing/RUN/...`: the pads, journal and journal trail, the film magnified by one factor and
 //!   the motion about the equilibrium by another, both in the view's title; the first run's pads
 //!   drawn solid, the others as thin outlines.
-//! - `series/QUANTITY/RANK_RUN` (`1_nonlinear`, `2_synchronous`, `3_KC`: drawn in that order, KC
-//!   on top): displacements about the equilibrium [µm], the whirl amplitude (log10
+//! - `envelope/QUANTITY/RANK_RUN` (`1_nonlinear`, `2_synchronous`, `3_KC`: drawn in that order, KC
+//!   on top): the series' envelopes, the largest and the smallest value per window (the longer of
+//!   a whirl period and a revolution), two lines per model; the tab the series grid opens on.
+//!   `series/QUANTITY/RANK_RUN`: the raw series, every state, in the grid's second tab. Both:
+//!   displacements about the equilibrium [µm], the whirl amplitude (log10
 //!   of the largest radius per whirl period, so exponential growth and decay are straight lines),
 //!   and, for the models that compute them, pad tilts about their static values [µrad] (one
 //!   series per pad, `series/tilt_RUN/RANK_pad_k`, ranked by the band it draws, widest first), the minimum film about its static value [nm] and
-//!   the maximum pressure [MPa].
+//!   the maximum pressure [MPa]. `…/QUANTITY/0_scale`: an invisible series at the view's frame
+//!   (the data's range widened to the view's tick step, so that at least two ticks are labelled).
+//! - `whirl_note`: a Markdown note under the whirl panel (the measured log decrement), if given.
 //! - `plots/NAME`: static x–y plots with axes and grid lines (the demonstration's: the Campbell
 //!   diagram, log decrement against cross-coupling, kxx and bxx against the whirl frequency),
 //!   in a grid at the bottom right.
@@ -25,12 +30,12 @@
 //! The blueprint opens following the end of the recording (the state when the runs are done),
 //! side panels collapsed.
 
-use std::collections::VecDeque;
+use std::collections::{BTreeMap, VecDeque};
 
 use ::rerun::blueprint::components::{PanelState, PlayState};
 use ::rerun::blueprint::{
-    Blueprint, BlueprintActivation, BlueprintPanel, Grid, Horizontal, SelectionPanel, Spatial2DView, TextDocumentView,
-    TimePanel, TimeSeriesView, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Grid, Horizontal, SelectionPanel, Spatial2DView,
+    Tabs, TextDocumentView, TimePanel, TimeSeriesView, Vertical,
 };
 use ::rerun::components::Radius;
 use ::rerun::{Arrows2D, Color, LineStrips2D, Points2D, RecordingStream, Scalars, SeriesLines, TextDocument};
@@ -95,6 +100,9 @@ pub struct Plot {
     pub y_label: String,
     /// (name, RGB, points); a name starting with `_` gets no legend entry.
     pub series: Vec<(String, [u8; 3], Vec<[f64; 2]>)>,
+    /// The frame's width, its height 60 (100: a plot in a grid cell; wider for a plot across a
+    /// column).
+    pub width: f64,
 }
 
 /// How the comparison's views are scaled and how long the trails are.
@@ -130,8 +138,59 @@ pub struct Comparison {
     /// Per run: the window start and the largest radius in it.
     envelope: Vec<(f64, f64)>,
     counters: Vec<usize>,
-    /// Per run and pad: the entity path of the pad's tilt series (see [`Comparison::write`]).
+    /// Per run and pad: the pad's tilt series, below `series/` and `envelope/` (see
+    /// [`Comparison::write`]).
     tilt_paths: Vec<Vec<String>>,
+    /// Per series (its path below `envelope/`): the open window's start and its extremes.
+    bands: BTreeMap<String, Band>,
+    /// Per view (its quantity): the range of the values it draws; the runs' first and last time.
+    ranges: BTreeMap<String, (f64, f64)>,
+    times: (f64, f64),
+}
+
+/// An envelope's open window: its start [s] and the smallest and largest value in it.
+#[derive(Debug, Clone, Copy)]
+struct Band {
+    start: f64,
+    lo: f64,
+    hi: f64,
+}
+
+impl Band {
+    /// Add `v` at `t`; the window's (largest, smallest) when it is `window` long.
+    fn add(&mut self, t: f64, v: f64, window: f64) -> Option<[f64; 2]> {
+        if self.start.is_nan() {
+            self.start = t;
+        }
+        self.lo = self.lo.min(v);
+        self.hi = self.hi.max(v);
+        if t < self.start + window * (1.0 - 1e-9) {
+            return None;
+        }
+        let done = [self.hi, self.lo];
+        *self = Band { start: t, lo: f64::INFINITY, hi: f64::NEG_INFINITY };
+        Some(done)
+    }
+}
+
+impl Default for Band {
+    fn default() -> Self {
+        Band { start: f64::NAN, lo: f64::INFINITY, hi: f64::NEG_INFINITY }
+    }
+}
+
+/// A view's frame for data in [lo, hi]: widened to multiples of the power of ten below the
+/// range (of the next one when that would make more than five ticks), so that a view ticking at
+/// powers of ten labels at least two ticks (±7 µm is framed at ±10 µm, not left with one tick
+/// "0"; 5.17–5.24 MPa at 5.1–5.3).
+pub(super) fn frame(lo: f64, hi: f64) -> (f64, f64) {
+    let span = (hi - lo).max(1e-9 * hi.abs().max(lo.abs())).max(1e-30);
+    let mut p = 10f64.powf(span.log10().floor());
+    // More than five ticks at p: the view labels the next power of ten.
+    if span / p > 5.0 {
+        p *= 10.0;
+    }
+    ((lo / p).floor() * p, (hi / p).ceil() * p)
 }
 
 fn err(e: ::rerun::RecordingStreamError) -> String {
@@ -154,6 +213,7 @@ impl Comparison {
         runs: &[(Run, Vec<Outputs>)],
         plots: &[(&str, Plot)],
         summary: &str,
+        whirl_note: &str,
     ) -> Result<(), String> {
         let kinds: Vec<Run> = runs.iter().map(|r| r.0.clone()).collect();
         // Each model's pad tilt series named so that the views draw the widest band first and the
@@ -170,13 +230,17 @@ impl Comparison {
                 order.sort_by(|&a, &b| range(b).total_cmp(&range(a)));
                 let mut paths = vec![String::new(); n];
                 for (place, k) in order.into_iter().enumerate() {
-                    paths[k] = format!("series/tilt_{}/{}_pad_{}", run.name(), place + 1, k + 1);
+                    paths[k] = format!("tilt_{}/{}_pad_{}", run.name(), place + 1, k + 1);
                 }
                 paths
             })
             .collect();
         let views: Vec<(String, String)> = plots.iter().map(|(n, p)| (n.to_string(), p.title.clone())).collect();
-        let mut c = Self::new(target, title, bearing, eq, eq_disk, &kinds, scales, tilt_paths, &views)?;
+        let mut c =
+            Self::new(target, title, bearing, eq, eq_disk, &kinds, scales, tilt_paths, &views, !whirl_note.is_empty())?;
+        if !whirl_note.is_empty() {
+            c.rec.log_static("whirl_note", &TextDocument::from_markdown(whirl_note)).map_err(err)?;
+        }
         for (_, states) in runs {
             for o in states {
                 let j = [(o.journal[0] - eq.x) * 1e6, (o.journal[1] - eq.y) * 1e6];
@@ -186,6 +250,17 @@ impl Comparison {
                 }
             }
         }
+        // The views' frames before the states, so that a viewer still loading the file has them.
+        for (k, (_, states)) in runs.iter().enumerate() {
+            for o in states {
+                c.times = (c.times.0.min(o.time), c.times.1.max(o.time));
+                for (q, _, v) in c.values(k, o).0 {
+                    let range = c.ranges.entry(q).or_insert((f64::INFINITY, f64::NEG_INFINITY));
+                    *range = (range.0.min(v), range.1.max(v));
+                }
+            }
+        }
+        c.frames()?;
         c.summary(summary)?;
         for (name, plot) in plots {
             c.plot(name, plot)?;
@@ -214,6 +289,7 @@ impl Comparison {
         scales: Scales,
         tilt_paths: Vec<Vec<String>>,
         plots: &[(String, String)],
+        whirl_note: bool,
     ) -> Result<Self, String> {
         let rec = target.open("tiltpad-demonstration")?;
         let (_, pads) = eq.motion();
@@ -238,9 +314,12 @@ impl Comparison {
             envelope: vec![(f64::NAN, 0.0); runs.len()],
             counters: vec![0; runs.len()],
             tilt_paths,
+            bands: BTreeMap::new(),
+            ranges: BTreeMap::new(),
+            times: (f64::INFINITY, f64::NEG_INFINITY),
         };
         c.styles()?;
-        c.blueprint(title, plots)?;
+        c.blueprint(title, plots, whirl_note)?;
         Ok(c)
     }
 
@@ -251,10 +330,24 @@ impl Comparison {
     }
 
     /// Series styles: one colour per model, one per pad in the tilt panels; only the series a
-    /// model computes.
+    /// model computes. A raw series one line; its envelope two (largest and smallest per window)
+    /// of the same colour and name.
     fn styles(&self) -> Result<(), String> {
-        let style = |path: String, colour: Color, name: &str, width: f32| {
-            self.rec.log_static(path, &SeriesLines::new().with_colors([colour]).with_names([name]).with_widths([width]))
+        let style = |key: &str, colour: Color, name: &str, width: f32| {
+            self.rec
+                .log_static(
+                    format!("series/{key}"),
+                    &SeriesLines::new().with_colors([colour]).with_names([name]).with_widths([width]),
+                )
+                .and_then(|_| {
+                    self.rec.log_static(
+                        format!("envelope/{key}"),
+                        &SeriesLines::new()
+                            .with_colors([colour, colour])
+                            .with_names([name, name])
+                            .with_widths([width, width]),
+                    )
+                })
         };
         for (r, run) in self.runs.iter().enumerate() {
             let (name, colour, width) = (run.name(), run.colour(), run.width());
@@ -269,13 +362,43 @@ impl Comparison {
                 quantities.push("max_pressure");
             }
             for q in quantities {
-                style(format!("series/{q}/{}", run.path()), colour, name, width).map_err(err)?;
+                style(&format!("{q}/{}", run.path()), colour, name, width).map_err(err)?;
             }
             if run.has_pad_states {
                 for k in 0..self.bearing.pads.len() {
                     let c = palette::pad_colour(k);
-                    let (path, label) = (self.tilt_paths[r][k].clone(), format!("pad {}", k + 1));
-                    style(path, Color::from_rgb(c[0], c[1], c[2]), &label, 1.5).map_err(err)?;
+                    let label = format!("pad {}", k + 1);
+                    style(&self.tilt_paths[r][k], Color::from_rgb(c[0], c[1], c[2]), &label, 1.5).map_err(err)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The views' frames: an invisible series from the first to the last time at the ends of
+    /// [`frame`] of the values each view draws (the time series views fit their data).
+    fn frames(&self) -> Result<(), String> {
+        let clear = Color::from_unmultiplied_rgba(0, 0, 0, 0);
+        let (t0, t1) = self.times;
+        if !(t1 > t0) {
+            return Ok(());
+        }
+        for (q, &(lo, hi)) in &self.ranges {
+            if !(hi >= lo) {
+                continue;
+            }
+            let (a, b) = frame(lo, hi);
+            for prefix in ["series", "envelope"] {
+                let path = format!("{prefix}/{q}/0_scale");
+                self.rec
+                    .log_static(
+                        path.clone(),
+                        &SeriesLines::new().with_colors([clear]).with_names([""]).with_widths([0.1]),
+                    )
+                    .map_err(err)?;
+                for (t, v) in [(t0, b), (t1, a)] {
+                    self.rec.set_duration_secs("sim_time", t);
+                    self.rec.log(path.clone(), &Scalars::single(v)).map_err(err)?;
                 }
             }
         }
@@ -283,31 +406,50 @@ impl Comparison {
     }
 
     /// The layout; `plots`: the static plots' names and titles, in a grid of two columns at the
-    /// bottom right.
-    fn blueprint(&self, title: &str, plots: &[(String, String)]) -> Result<(), String> {
+    /// bottom right; the series in two tabs, their envelopes (open) and the raw series; the
+    /// whirl note (if any) under the whirl panel.
+    fn blueprint(&self, title: &str, plots: &[(String, String)], whirl_note: bool) -> Result<(), String> {
         let (mf, mm) = self.magnifications();
-        let series = |q: &str, title: &str| TimeSeriesView::new(title).with_origin(format!("series/{q}")).into();
         // Short titles (a view is a fifth of a screen wide); displacements, tilts and the film
         // are about their static values (the summary says so).
-        let mut panels = Vec::new();
-        if self.eq_disk.is_some() {
-            panels.push(series("disk_x", "disk x [µm]"));
-            panels.push(series("disk_y", "disk y [µm]"));
-        }
-        panels.push(series("journal_x", "journal x [µm]"));
-        if self.eq_disk.is_none() {
-            panels.push(series("journal_y", "journal y [µm]"));
-        }
-        panels.push(series("amplitude", "whirl [log10 µm]"));
-        for run in self.runs.iter().filter(|r| r.has_pad_states) {
-            panels.push(series(&format!("tilt_{}", run.name()), &format!("tilts {} [µrad]", run.name())));
-        }
-        if self.runs.iter().any(|r| r.has_pad_states) {
-            panels.push(series("min_film", "min film Δ [nm]"));
-        }
-        if self.runs.iter().any(|r| r.has_pressures) {
-            panels.push(series("max_pressure", "max pressure [MPa]"));
-        }
+        let grid = |prefix: &str, what: &str| {
+            let series = |q: &str, title: &str| {
+                let origin = if q == "amplitude" { "series".to_string() } else { prefix.to_string() };
+                TimeSeriesView::new(format!("{title}{what}")).with_origin(format!("{origin}/{q}")).into()
+            };
+            let mut panels = Vec::new();
+            if self.eq_disk.is_some() {
+                panels.push(series("disk_x", "disk x [µm]"));
+                panels.push(series("disk_y", "disk y [µm]"));
+            }
+            panels.push(series("journal_x", "journal x [µm]"));
+            if self.eq_disk.is_none() {
+                panels.push(series("journal_y", "journal y [µm]"));
+            }
+            let whirl = TimeSeriesView::new("whirl [log10 µm]").with_origin("series/amplitude").into();
+            panels.push(if whirl_note {
+                Vertical::new([whirl, TextDocumentView::new("measured log decrement").with_origin("whirl_note").into()])
+                    .with_row_shares([0.9, 1.3])
+                    .into()
+            } else {
+                whirl
+            });
+            for run in self.runs.iter().filter(|r| r.has_pad_states) {
+                panels.push(series(&format!("tilt_{}", run.name()), &format!("tilts {} [µrad]", run.name())));
+            }
+            if self.runs.iter().any(|r| r.has_pad_states) {
+                panels.push(series("min_film", "min film Δ [nm]"));
+            }
+            if self.runs.iter().any(|r| r.has_pressures) {
+                panels.push(series("max_pressure", "max pressure [MPa]"));
+            }
+            Grid::new(panels).with_grid_columns(4)
+        };
+        let window = "max/min per whirl period";
+        let series = Tabs::new([
+            grid("envelope", "").with_name(window).into(),
+            grid("series", "").with_name("raw series").into(),
+        ]);
         let mut orbit_views = Vec::new();
         if self.eq_disk.is_some() {
             orbit_views.push(Spatial2DView::new("disk orbit [µm], load down").with_origin("orbit_disk").into());
@@ -325,12 +467,18 @@ impl Comparison {
                 .collect::<Vec<_>>(),
         )
         .with_column_shares(shares);
-        let views = plots
-            .iter()
-            .map(|(name, title)| Spatial2DView::new(title.clone()).with_origin(format!("plots/{name}")).into());
-        let plots = Grid::new(views).with_grid_columns(if plots.len() > 2 { 2 } else { 1 });
-        let grid = Grid::new(panels).with_grid_columns(4);
-        let bottom = Horizontal::new([grid.into(), plots.into()]).with_column_shares([2.7, 1.3]);
+        let view = |(name, title): &(String, String)| {
+            ContainerLike::from(Spatial2DView::new(title.clone()).with_origin(format!("plots/{name}")))
+        };
+        // An odd count: the first plot across the column, the others in a grid of two under it.
+        let plots: ContainerLike = match plots {
+            [first, rest @ ..] if plots.len() % 2 == 1 && !rest.is_empty() => {
+                let grid = Grid::new(rest.iter().map(view)).with_grid_columns(2);
+                Vertical::new([view(first), grid.into()]).with_row_shares([1.0, 2.0]).into()
+            }
+            _ => Grid::new(plots.iter().map(view)).with_grid_columns(if plots.len() > 2 { 2 } else { 1 }).into(),
+        };
+        let bottom = Horizontal::new([series.into(), plots]).with_column_shares([2.4, 1.6]);
         let bp = Blueprint::new(Vertical::new([top.into(), bottom.into()]).with_row_shares([1.15, 1.0]))
             .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
             .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
@@ -343,8 +491,38 @@ impl Comparison {
         bp.send(&self.rec, BlueprintActivation::default()).map_err(|e| format!("rerun blueprint: {e}"))
     }
 
-    /// Log one state of run `run`: the series every 4th state, the orbits every 16th, the
-    /// bearing view every 32nd (the trails keep every state); a recording that loads in seconds.
+    /// The series' values of one state of run `run`: (view, series path below `series/` and
+    /// `envelope/`, value), and the orbits' points [µm] (journal, then the disk if any).
+    fn values(&self, run: usize, o: &Outputs) -> (Vec<(String, String, f64)>, Vec<(&'static str, [f64; 2])>) {
+        let r = &self.runs[run];
+        let (name, path) = (r.name(), r.path());
+        let mut values: Vec<(String, String, f64)> = Vec::new();
+        let mut value = |q: &str, key: String, v: f64| values.push((q.to_string(), key, v));
+        let j = [(o.journal[0] - self.eq_journal[0]) * 1e6, (o.journal[1] - self.eq_journal[1]) * 1e6];
+        value("journal_x", format!("journal_x/{path}"), j[0]);
+        value("journal_y", format!("journal_y/{path}"), j[1]);
+        let mut stations = vec![("orbit_journal", j)];
+        if let (Some(d), Some(e)) = (o.disk, self.eq_disk) {
+            let d = [(d[0] - e[0]) * 1e6, (d[1] - e[1]) * 1e6];
+            value("disk_x", format!("disk_x/{path}"), d[0]);
+            value("disk_y", format!("disk_y/{path}"), d[1]);
+            stations.push(("orbit_disk", d));
+        }
+        if r.has_pad_states {
+            for (k, (p, s)) in o.pads.iter().zip(&self.static_tilts).enumerate() {
+                value(&format!("tilt_{name}"), self.tilt_paths[run][k].clone(), (p.tilt - s) * 1e6);
+            }
+            value("min_film", format!("min_film/{path}"), (o.min_film - self.static_min_film) * 1e9);
+        }
+        if r.has_pressures {
+            value("max_pressure", format!("max_pressure/{path}"), o.max_pressure * 1e-6);
+        }
+        (values, stations)
+    }
+
+    /// Log one state of run `run`: the raw series and the envelopes' windows at every state, the
+    /// orbits every 16th, the bearing view every 32nd (the trails keep every state); a recording
+    /// that loads in seconds.
     fn record(&mut self, run: usize, o: &Outputs) {
         let r = self.runs[run].clone();
         let name = r.name();
@@ -352,23 +530,17 @@ impl Comparison {
         let colour = r.colour();
         let n = self.counters[run];
         self.counters[run] += 1;
-        let rec = &self.rec;
-        rec.set_duration_secs("sim_time", o.time);
-        // The series at every state (32 per whirl period: no beats in the bands they draw).
-        let scalar = |path: String, v: f64| {
-            let _ = rec.log(path, &Scalars::single(v));
-        };
-        let j = [(o.journal[0] - self.eq_journal[0]) * 1e6, (o.journal[1] - self.eq_journal[1]) * 1e6];
-        scalar(format!("series/journal_x/{path}"), j[0]);
-        scalar(format!("series/journal_y/{path}"), j[1]);
-        let mut stations = vec![("orbit_journal", j)];
-        let mut whirl = j;
-        if let (Some(d), Some(e)) = (o.disk, self.eq_disk) {
-            let d = [(d[0] - e[0]) * 1e6, (d[1] - e[1]) * 1e6];
-            scalar(format!("series/disk_x/{path}"), d[0]);
-            scalar(format!("series/disk_y/{path}"), d[1]);
-            stations.push(("orbit_disk", d));
-            whirl = d;
+        self.rec.set_duration_secs("sim_time", o.time);
+        // The series at every state (32 per whirl period: no beats in the bands they draw); the
+        // envelopes over the longer of a whirl period and a revolution.
+        let window = self.scales.period.max(if o.speed > 0.0 { 2.0 * std::f64::consts::PI / o.speed } else { 0.0 });
+        let (values, stations) = self.values(run, o);
+        let whirl = stations[stations.len() - 1].1;
+        for (_, key, v) in values {
+            let _ = self.rec.log(format!("series/{key}"), &Scalars::single(v));
+            if let Some(band) = self.bands.entry(key.clone()).or_default().add(o.time, v, window) {
+                let _ = self.rec.log(format!("envelope/{key}"), &Scalars::new(band));
+            }
         }
         // The whirl amplitude: the largest radius of the rotor's main station per period.
         let radius = whirl[0].hypot(whirl[1]);
@@ -379,20 +551,12 @@ impl Comparison {
         *peak = peak.max(radius);
         if o.time >= *start + self.scales.period {
             if *peak > 0.0 {
-                let _ = rec.log(format!("series/amplitude/{path}"), &Scalars::single(peak.log10()));
+                let _ = self.rec.log(format!("series/amplitude/{path}"), &Scalars::single(peak.log10()));
             }
             *start = o.time;
             *peak = 0.0;
         }
-        if r.has_pad_states {
-            for (k, (p, s)) in o.pads.iter().zip(&self.static_tilts).enumerate() {
-                scalar(self.tilt_paths[run][k].clone(), (p.tilt - s) * 1e6);
-            }
-            scalar(format!("series/min_film/{path}"), (o.min_film - self.static_min_film) * 1e9);
-        }
-        if r.has_pressures {
-            scalar(format!("series/max_pressure/{path}"), o.max_pressure * 1e-6);
-        }
+        let rec = &self.rec;
         // Orbits, in µm, load (+x) down: screen = (y, x).
         for (i, (view, p)) in stations.into_iter().enumerate() {
             self.extent[i] = self.extent[i].max(p[0].abs()).max(p[1].abs());
@@ -511,8 +675,8 @@ impl Comparison {
         if !(x1 > x0) || !(y1 >= y0) {
             return Ok(());
         }
-        let (xs, ys) = (ticks(x0, x1, 4.0), ticks(y0.min(0.0), y1, 4.0));
-        let frame = Frame { x: (xs[0], xs[xs.len() - 1]), y: (ys[0], ys[ys.len() - 1]), size: (100.0, 60.0) };
+        let (xs, ys) = (ticks(x0, x1, 4.0 * (plot.width / 100.0).sqrt()), ticks(y0.min(0.0), y1, 4.0));
+        let frame = Frame { x: (xs[0], xs[xs.len() - 1]), y: (ys[0], ys[ys.len() - 1]), size: (plot.width, 60.0) };
         let base = format!("plots/{name}");
         frame.axes(&self.rec, &base, &xs, &ys, &plot.x_label, &plot.y_label)?;
         let mut legend = Vec::new();

@@ -16,6 +16,9 @@
 //! - `timeseries/QUANTITY/RUN`, about the static values ([`Statics`]): journal and disk x, y
 //!   [µm], the film force x, y [N]; every pad's tilt [µrad] (`timeseries/tilt/RUN/pad_k`, one
 //!   colour per pad); as they are: minimum film [µm], maximum pressure [MPa], speed [rpm].
+//!   `envelope/QUANTITY/RUN` (and `envelope/tilt/RUN/pad_k`): the same series' envelopes, their
+//!   largest and smallest value over each revolution (every state counted, whatever the
+//!   decimation), the tab the series grid opens on; the raw series are in its second tab.
 //! - `pressure/RUN/pad_k`: the pad's pressure field [MPa] as a tensor (z × θ) with a stated colour
 //!   range from 0 ([`Streamer::pressure_range`]), at a tenth of the state rate (nonlinear model
 //!   only: the linear models solve no pressures).
@@ -35,7 +38,7 @@ use std::path::PathBuf;
 
 use ::rerun::blueprint::components::{PanelState, PlayState};
 use ::rerun::blueprint::{
-    Blueprint, BlueprintActivation, BlueprintPanel, Grid, Horizontal, SelectionPanel, Spatial2DView, TensorView,
+    Blueprint, BlueprintActivation, BlueprintPanel, Grid, Horizontal, SelectionPanel, Spatial2DView, Tabs, TensorView,
     TextDocumentView, TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 use ::rerun::components::{Radius, Scalar};
@@ -201,6 +204,17 @@ pub struct Streamer {
     speeds: Vec<SpeedWatch>,
     warned: Vec<bool>,
     warn_film: f64,
+    /// Per run: the envelopes' open window.
+    windows: Vec<Window>,
+}
+
+/// A run's open envelope window: the angle [rad] turned since it opened, the last state's time
+/// and the extremes (smallest, largest) of each series in it.
+#[derive(Debug, Clone, Default)]
+struct Window {
+    angle: f64,
+    time: f64,
+    extremes: std::collections::BTreeMap<String, (f64, f64)>,
 }
 
 /// States kept in each orbit and trail.
@@ -243,6 +257,7 @@ impl Streamer {
             speeds: vec![SpeedWatch { last: f64::NAN, from: None }; runs.len()],
             warned: vec![false; runs.len()],
             warn_film,
+            windows: vec![Window { time: f64::NAN, ..Window::default() }; runs.len()],
         };
         s.statics_entities()?;
         s.blueprint()?;
@@ -322,7 +337,17 @@ impl Streamer {
             values = values.with_component::<Scalar>("disk_x_m", [d[0]]).with_component::<Scalar>("disk_y_m", [d[1]]);
         }
         e(self.rec.log_static("static_values", &values))?;
+        // A raw series one line; its envelope (below `envelope/`) two, of the same colour and name.
         let style = |path: String, c: Color, name: &str| {
+            if let Some(key) = path.strip_prefix("timeseries/")
+                && !key.starts_with("speed/")
+            {
+                let w = SERIES_WIDTH;
+                self.rec.log_static(
+                    format!("envelope/{key}"),
+                    &SeriesLines::new().with_colors([c, c]).with_names([name, name]).with_widths([w, w]),
+                )?;
+            }
             self.rec
                 .log_static(path, &SeriesLines::new().with_colors([c]).with_names([name]).with_widths([SERIES_WIDTH]))
         };
@@ -386,7 +411,6 @@ impl Streamer {
 
     fn blueprint(&self) -> Result<(), String> {
         let m = self.magnification;
-        let series = |q: &str, title: &str| TimeSeriesView::new(title).with_origin(format!("timeseries/{q}")).into();
         let disk = self.statics.disk.is_some();
         let mut top = vec![Spatial2DView::new("journal orbit [µm]").with_origin("orbit_journal").into()];
         if disk {
@@ -401,18 +425,30 @@ impl Streamer {
             .with_row_shares([1.6, 1.0])
             .into(),
         );
-        let mut panels = vec![series("journal_x", "journal x [µm]"), series("journal_y", "journal y [µm]")];
-        if disk {
-            panels.push(series("disk_x", "disk x [µm]"));
-            panels.push(series("disk_y", "disk y [µm]"));
-        }
-        panels.extend([
-            series("force_x", "film force x [N]"),
-            series("force_y", "film force y [N]"),
-            series("tilt", "pad tilts [µrad]"),
-            series("min_film", "minimum film [µm]"),
-            series("max_pressure", "maximum pressure [MPa]"),
-            series("speed", "speed [rpm]"),
+        // The series in two tabs: their envelopes (open) and the raw series; the speed as it is in both.
+        let grid = |prefix: &str| {
+            let series = |q: &str, title: &str| {
+                let origin = if q == "speed" { "timeseries" } else { prefix };
+                TimeSeriesView::new(title).with_origin(format!("{origin}/{q}")).into()
+            };
+            let mut panels = vec![series("journal_x", "journal x [µm]"), series("journal_y", "journal y [µm]")];
+            if disk {
+                panels.push(series("disk_x", "disk x [µm]"));
+                panels.push(series("disk_y", "disk y [µm]"));
+            }
+            panels.extend([
+                series("force_x", "film force x [N]"),
+                series("force_y", "film force y [N]"),
+                series("tilt", "pad tilts [µrad]"),
+                series("min_film", "minimum film [µm]"),
+                series("max_pressure", "maximum pressure [MPa]"),
+                series("speed", "speed [rpm]"),
+            ]);
+            Grid::new(panels).with_grid_columns(if disk { 5 } else { 4 })
+        };
+        let series = Tabs::new([
+            grid("envelope").with_name("max/min per revolution").into(),
+            grid("timeseries").with_name("raw series").into(),
         ]);
         let pressure = Horizontal::new((1..=self.bearing.pads.len()).map(|p| {
             TensorView::new(format!("pad {p} pressure, colours 0–{} MPa", self.pressure_range))
@@ -420,12 +456,8 @@ impl Streamer {
                 .into()
         }));
         let bp = Blueprint::new(
-            Vertical::new([
-                Horizontal::new(top).into(),
-                Grid::new(panels).with_grid_columns(if disk { 5 } else { 4 }).into(),
-                pressure.into(),
-            ])
-            .with_row_shares([1.2, 1.2, 0.55]),
+            Vertical::new([Horizontal::new(top).into(), series.into(), pressure.into()])
+                .with_row_shares([1.2, 1.2, 0.55]),
         )
         .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
         .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
@@ -466,31 +498,40 @@ impl Streamer {
         } else if o.min_film >= 1.2 * self.warn_film {
             self.warned[run] = false;
         }
+        let st = &self.statics;
+        // Every state's values (below `timeseries/` and `envelope/`): the envelopes see them all.
+        let journal = [(o.journal[0] - st.journal[0]) * 1e6, (o.journal[1] - st.journal[1]) * 1e6];
+        let mut values = vec![
+            (format!("journal_x/{name}"), journal[0]),
+            (format!("journal_y/{name}"), journal[1]),
+            (format!("force_x/{name}"), o.force[0] - st.force[0]),
+            (format!("force_y/{name}"), o.force[1] - st.force[1]),
+            (format!("min_film/{name}"), o.min_film * 1e6),
+            (format!("max_pressure/{name}"), o.max_pressure * 1e-6),
+        ];
+        for (p, (pad, s)) in o.pads.iter().zip(&st.tilts).enumerate() {
+            values.push((format!("tilt/{name}/pad_{}", p + 1), (pad.tilt - s) * 1e6));
+        }
+        let disk = if let (Some(d), Some(e)) = (o.disk, st.disk) {
+            let d = [(d[0] - e[0]) * 1e6, (d[1] - e[1]) * 1e6];
+            values.push((format!("disk_x/{name}"), d[0]));
+            values.push((format!("disk_y/{name}"), d[1]));
+            Some(d)
+        } else {
+            None
+        };
+        self.envelopes(run, o, &values);
         if !n.is_multiple_of(self.every) {
             return;
         }
         let rec = &self.rec;
         rec.set_duration_secs("sim_time", o.time);
-        let st = &self.statics;
-        let scalar = |q: &str, v: f64| {
-            let _ = rec.log(format!("timeseries/{q}/{name}"), &Scalars::single(v));
-        };
-        let journal = [(o.journal[0] - st.journal[0]) * 1e6, (o.journal[1] - st.journal[1]) * 1e6];
-        scalar("journal_x", journal[0]);
-        scalar("journal_y", journal[1]);
-        scalar("speed", crate::geometry::rad_s_to_rpm(o.speed));
-        scalar("force_x", o.force[0] - st.force[0]);
-        scalar("force_y", o.force[1] - st.force[1]);
-        scalar("min_film", o.min_film * 1e6);
-        scalar("max_pressure", o.max_pressure * 1e-6);
-        for (p, (pad, s)) in o.pads.iter().zip(&st.tilts).enumerate() {
-            let _ = rec.log(format!("timeseries/tilt/{name}/pad_{}", p + 1), &Scalars::single((pad.tilt - s) * 1e6));
+        for (key, v) in &values {
+            let _ = rec.log(format!("timeseries/{key}"), &Scalars::single(*v));
         }
+        let _ = rec.log(format!("timeseries/speed/{name}"), &Scalars::single(crate::geometry::rad_s_to_rpm(o.speed)));
         let mut stations = vec![("orbit_journal", journal)];
-        if let (Some(d), Some(e)) = (o.disk, st.disk) {
-            let d = [(d[0] - e[0]) * 1e6, (d[1] - e[1]) * 1e6];
-            scalar("disk_x", d[0]);
-            scalar("disk_y", d[1]);
+        if let Some(d) = disk {
             stations.push(("orbit_disk", d));
         }
         self.bearing_view(run, &name, o);
@@ -499,6 +540,29 @@ impl Streamer {
             && (n / self.every).is_multiple_of(10)
         {
             self.pressure_maps(o.time, &name, fields);
+        }
+    }
+
+    /// The envelopes of run `run`: every state's `values` (paths below `envelope/`) widen the
+    /// open window's extremes; a window closes after one revolution (the angle the speed turns
+    /// through), when its largest and smallest values are logged at the state's time.
+    fn envelopes(&mut self, run: usize, o: &Outputs, values: &[(String, f64)]) {
+        let w = &mut self.windows[run];
+        if w.time.is_finite() {
+            w.angle += o.speed.abs() * (o.time - w.time).max(0.0);
+        }
+        w.time = o.time;
+        for (key, v) in values {
+            let e = w.extremes.entry(key.clone()).or_insert((f64::INFINITY, f64::NEG_INFINITY));
+            *e = (e.0.min(*v), e.1.max(*v));
+        }
+        if w.angle < 2.0 * std::f64::consts::PI {
+            return;
+        }
+        w.angle %= 2.0 * std::f64::consts::PI;
+        self.rec.set_duration_secs("sim_time", o.time);
+        for (key, (lo, hi)) in std::mem::take(&mut w.extremes) {
+            let _ = self.rec.log(format!("envelope/{key}"), &Scalars::new([hi, lo]));
         }
     }
 

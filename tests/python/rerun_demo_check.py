@@ -11,8 +11,12 @@ For each recording:
 - every logged series varies (no flat lines), and no series is logged for a quantity a model does
   not compute: no pad tilts or film for the synchronous model (its pads are not states), no
   pressures but for the nonlinear model;
-- the static plots (Campbell diagram, log decrement against cross-coupling, kxx and bxx against
-  the whirl frequency) are present; KC is drawn over the nonlinear model; every pad's tilt shows.
+- the static plots (the journal's spectrum, Campbell diagram, log decrement against
+  cross-coupling, kxx and bxx against the whirl frequency) are present; KC is drawn over the
+  nonlinear model; every pad's tilt shows;
+- every raw series has its envelope (`/envelope/...`: two values a row, the largest not below the
+  smallest, fewer rows than the raw series) and every view a frame (`.../0_scale`);
+- the threshold recording has the measured log decrement beside the whirl panel.
 Prints one JSON line per recording.
 """
 import json
@@ -37,6 +41,7 @@ for rrd in sys.argv[1:]:
     last_strip = {}  # entity -> (time, points) of its latest row
     scalars = {}  # entity -> values
     texts = {}
+    pairs = {}  # envelope entity -> its rows ([largest, smallest])
     paths = set()
     orders = {}  # entity -> its lines' draw order
     for c in reader.stream().to_chunks():
@@ -51,7 +56,10 @@ for rrd in sys.argv[1:]:
                     last_strip[path] = (t, strips[0])
         for name in names:
             if name.endswith(":scalars") and times is not None:
-                scalars.setdefault(path, []).extend(v[0] for v in batch.column(name).to_pylist() if v)
+                rows = [v for v in batch.column(name).to_pylist() if v]
+                scalars.setdefault(path, []).extend(v[0] for v in rows)
+                if path.startswith("/envelope/"):
+                    pairs.setdefault(path, []).extend(rows)
         if "LineStrips2D:draw_order" in names:
             orders[path] = next((v[0] for v in batch.column("LineStrips2D:draw_order").to_pylist() if v), None)
         if "TextDocument:text" in names:
@@ -75,12 +83,13 @@ for rrd in sys.argv[1:]:
         fail(f"{rrd}: summary text missing or incomplete: {summary[:200]!r}")
 
     forbidden = [p for p in scalars if p.startswith("/series/tilt_synchronous/") or p == "/series/min_film/2_synchronous"]
-    forbidden += [p for p in scalars if p.startswith("/series/max_pressure/") and not p.endswith("/1_nonlinear")]
+    forbidden += [p for p in scalars if p.startswith("/series/max_pressure/") and not p.endswith(("/1_nonlinear", "/0_scale"))]
     if forbidden:
         fail(f"{rrd}: series of quantities the model does not compute: {forbidden}")
     flat = []
     for p, v in scalars.items():
-        if not p.startswith("/series/"):
+        # A view's frame (an invisible series at its ends, see comparison.rs, frame) is two rows.
+        if not p.startswith(("/series/", "/envelope/")) or p.endswith("/0_scale"):
             continue
         scale = max(abs(x) for x in v)
         if len(v) < 10 or max(v) - min(v) <= 1e-6 * max(scale, 1e-30):
@@ -89,7 +98,8 @@ for rrd in sys.argv[1:]:
         fail(f"{rrd}: flat series: {flat}")
     needed = [f"/series/{q}/{PATHS[m]}" for q in ("disk_x", "disk_y", "journal_x", "amplitude") for m in MODELS]
     for m in ("nonlinear", "KC"):
-        pads = sorted(p.rsplit("_", 1)[-1] for p in scalars if p.startswith(f"/series/tilt_{m}/"))
+        pads = sorted(p.rsplit("_", 1)[-1] for p in scalars
+                      if p.startswith(f"/series/tilt_{m}/") and not p.endswith("/0_scale"))
         if pads != ["1", "2", "3", "4", "5"]:
             fail(f"{rrd}: tilt series of {m} for pads {pads}, not all five")
     needed += ["/series/max_pressure/1_nonlinear"]
@@ -106,6 +116,20 @@ for rrd in sys.argv[1:]:
         kc, nl = orders.get(f"/{station}/KC/{part}"), orders.get(f"/{station}/nonlinear/{part}")
         if kc is None or nl is None or not kc > nl:
             fail(f"{rrd}: {station}: KC's draw order {kc} not above the nonlinear model's {nl}")
+    for p, v in scalars.items():
+        if not p.startswith("/series/") or p.endswith("/0_scale") or p.startswith("/series/amplitude/"):
+            continue
+        e = "/envelope/" + p[len("/series/"):]
+        rows = pairs.get(e, [])
+        if not rows or not all(len(r) == 2 and r[0] >= r[1] for r in rows) or len(rows) >= len(v):
+            fail(f"{rrd}: {p}: no envelope {e} of [largest, smallest] rows fewer than the raw series' ({len(rows)})")
+        view = p.rsplit("/", 1)[0]
+        if view + "/0_scale" not in scalars or view.replace("/series/", "/envelope/") + "/0_scale" not in scalars:
+            fail(f"{rrd}: {view}: no frame series")
+    if "/plots/spectrum/series_0" not in paths:
+        fail(f"{rrd}: no spectrum plot")
+    if "threshold" in rrd and "measured" not in texts.get("/whirl_note", ""):
+        fail(f"{rrd}: no measured log decrement beside the whirl panel")
     if "threshold" in rrd and "/plots/log_decrement/series_2" not in paths:
         fail(f"{rrd}: the log-decrement plot does not mark the recording's Q")
     print(json.dumps({"recording": rrd.rsplit("/", 1)[-1], "series": len(scalars), "orbit_minor_over_major": orbits}))
