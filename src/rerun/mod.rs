@@ -22,6 +22,10 @@
 //! - `pressure/RUN/pad_k`: the pad's pressure field [MPa] as a tensor (z × θ) with a stated colour
 //!   range from 0 ([`Streamer::pressure_range`]), at a tenth of the state rate (nonlinear model
 //!   only: the linear models solve no pressures).
+//! - `bode/amplitude/STATION/RUN`, `bode/phase/STATION/RUN` (STATION `journal`, `disk`): each
+//!   revolution's 1× component of x, as a tracking filter gives it (the window's mean removed):
+//!   amplitude [µm, 0-peak] and phase [°] with x = A cos(φ + phase), φ the shaft angle; a run-up's
+//!   Bode plot against time, the speed panel beside it.
 //! - `events`: the start, a speed change's start and end and each 1000 rpm it passes, film
 //!   warnings (below 3× the stop limit), a raised pressure range, stops.
 //! - `summary` (Markdown: the case and its static values) and `static_values` (the same in SI
@@ -215,6 +219,19 @@ struct Window {
     angle: f64,
     time: f64,
     extremes: std::collections::BTreeMap<String, (f64, f64)>,
+    /// The 1× (tracking-filter) sums of the journal's and the disk's x over the window:
+    /// Σ x e^{−iφ} (re, im), Σ x, Σ e^{−iφ} (re, im), with φ the shaft angle, and the count.
+    one_x: [[f64; 5]; 2],
+    count: usize,
+}
+
+/// The 1× component of x over a window from its sums (see [`Window`]): the mean removed, x ≈
+/// A cos(φ + p); (A, p in degrees).
+fn one_x(sums: [f64; 5], n: usize) -> (f64, f64) {
+    let n = n as f64;
+    let mean = sums[2] / n;
+    let (re, im) = (sums[0] - mean * sums[3], sums[1] - mean * sums[4]);
+    (2.0 * re.hypot(im) / n, im.atan2(re).to_degrees())
 }
 
 /// States kept in each orbit and trail.
@@ -367,6 +384,25 @@ impl Streamer {
                 e(style(format!("timeseries/tilt/{run}/pad_{}", p + 1), colour(crate::palette::pad_colour(p)), &name))?;
             }
         }
+        // The Bode panels: one colour per station (as in the CLI's plots), the run named when there
+        // are several.
+        for run in &self.runs {
+            for (station, c) in [("journal", crate::palette::JOURNAL), ("disk", crate::palette::DISK)] {
+                if station == "disk" && st.disk.is_none() {
+                    continue;
+                }
+                let name = if self.runs.len() == 1 { format!("{station} x") } else { format!("{run} {station} x") };
+                for q in ["amplitude", "phase"] {
+                    e(self.rec.log_static(
+                        format!("bode/{q}/{station}/{run}"),
+                        &SeriesLines::new()
+                            .with_colors([colour(c)])
+                            .with_names([name.clone()])
+                            .with_widths([SERIES_WIDTH]),
+                    ))?;
+                }
+            }
+        }
         e(self.rec.log_static("summary", &TextDocument::from_markdown(self.summary())))
     }
 
@@ -417,6 +453,13 @@ impl Streamer {
             top.push(Spatial2DView::new("disk orbit [µm]").with_origin("orbit_disk").into());
         }
         top.push(Spatial2DView::new(format!("bearing: film ×{m}, load down")).with_origin("bearing").into());
+        top.push(
+            Vertical::new([
+                TimeSeriesView::new("1× amplitude of x [µm, 0-peak]").with_origin("bode/amplitude").into(),
+                TimeSeriesView::new("1× phase of x [°], x = A cos(φ + phase)").with_origin("bode/phase").into(),
+            ])
+            .into(),
+        );
         top.push(
             Vertical::new([
                 TextDocumentView::new("summary").with_origin("summary").into(),
@@ -556,6 +599,16 @@ impl Streamer {
             let e = w.extremes.entry(key.clone()).or_insert((f64::INFINITY, f64::NEG_INFINITY));
             *e = (e.0.min(*v), e.1.max(*v));
         }
+        let (c, s) = (o.angle.cos(), -o.angle.sin());
+        let stations = [Some(o.journal[0]), o.disk.map(|d| d[0])];
+        for (sums, x) in w.one_x.iter_mut().zip(stations) {
+            if let Some(x) = x {
+                for (a, v) in sums.iter_mut().zip([x * c, x * s, x, c, s]) {
+                    *a += v;
+                }
+            }
+        }
+        w.count += 1;
         if w.angle < 2.0 * std::f64::consts::PI {
             return;
         }
@@ -564,6 +617,18 @@ impl Streamer {
         for (key, (lo, hi)) in std::mem::take(&mut w.extremes) {
             let _ = self.rec.log(format!("envelope/{key}"), &Scalars::new([hi, lo]));
         }
+        // The run-up's Bode plot, as a tracking filter reads it: each revolution's 1× amplitude
+        // [µm, 0-peak] and phase [°] of x, logged with the speed (the speed panel beside them).
+        let name = &self.runs[run];
+        for (k, station) in ["journal", "disk"].into_iter().enumerate() {
+            if k == 1 && o.disk.is_none() {
+                continue;
+            }
+            let (a, p) = one_x(std::mem::take(&mut w.one_x[k]), w.count);
+            let _ = self.rec.log(format!("bode/amplitude/{station}/{name}"), &Scalars::single(a * 1e6));
+            let _ = self.rec.log(format!("bode/phase/{station}/{name}"), &Scalars::single(p));
+        }
+        w.count = 0;
     }
 
     /// The bearing view: pads at their tilts, the journal and its trail, the film magnified.

@@ -6,7 +6,8 @@ equilibrium that `/static_values` states, equal the CSV's; every pressure map ca
 range (the one `/static_values` states, or a raised one), so that the viewer does not draw it in
 one colour; the pads' tilt series have one colour each and every series one fixed width; the
 orbit view has axes; the event log tells what happens (a handful of events, not one per speed
-step).
+step); the envelopes and the 1x (Bode) series exist, and the last revolution's 1x amplitude and
+phase of journal x are the CSV's (the same tracking filter applied to its x and shaft angle).
 
 usage: rerun_read.py RECORDING.rrd RUN.csv EVERY PADS RUN_NAME
        rerun_read.py RECORDING.rrd - ROWS PADS RUN_NAME   (no CSV: every series has ROWS rows)
@@ -133,5 +134,23 @@ for axis in ("x", "y"):
         # The CSV has 10 significant digits: half a unit of the last one.
         if err > 5.0000001e-10 * abs(ref) + 1e-300:
             fail(f"journal {axis} at t = {t}: recording {v!r} µm about {statics[f'journal_{axis}_m']!r} m, CSV {ref!r} m")
+# The 1x tracking filter: each revolution's 1x amplitude and phase of x, x = A cos(phi + p).
+one_x = None
+if "angle" in table[0]:
+    # A run of tiltpad simulate (its CSV has the shaft angle), longer than a revolution.
+    amp, phase = sorted(data.get(f"/bode/amplitude/journal/{run}", [])), sorted(data.get(f"/bode/phase/journal/{run}", []))
+    if not amp or len(amp) != len(phase) or f"/envelope/journal_x/{run}" not in rows:
+        fail(f"no 1x series or no envelope: {len(amp)} amplitudes, {len(phase)} phases")
+    t_prev = amp[-2][0] if len(amp) > 1 else -1.0
+    window = [r for r in table if t_prev + 1e-6 < float(r["time"]) <= amp[-1][0] + 1e-6]
+    xs = [float(r["x"]) for r in window]
+    mean = sum(xs) / len(xs)
+    re_ = sum((x - mean) * math.cos(float(r["angle"])) for x, r in zip(xs, window))
+    im_ = -sum((x - mean) * math.sin(float(r["angle"])) for x, r in zip(xs, window))
+    a_csv, p_csv = 2 * math.hypot(re_, im_) / len(xs) * 1e6, math.degrees(math.atan2(im_, re_))
+    if abs(amp[-1][1] - a_csv) > 1e-4 * a_csv or abs(phase[-1][1] - p_csv) > 1e-2:
+        fail(f"1x of journal x: recording {amp[-1][1]} um, {phase[-1][1]} deg; CSV {a_csv} um, {p_csv} deg")
+    one_x = [round(a_csv, 4), round(p_csv, 2)]
 print(json.dumps({"entities": len(rows), "rows_per_series": expected, "pressure_rows": expected_pressure,
-                  "events": rows.get("/events"), "pressure_range_mpa": stated, "largest_difference_m": worst}))
+                  "events": rows.get("/events"), "pressure_range_mpa": stated, "largest_difference_m": worst,
+                  "one_x_um_deg": one_x}))
