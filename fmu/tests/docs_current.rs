@@ -1,7 +1,8 @@
 //! The generated tables of docs/reference.md and docs/guide.md are current: each table between
 //! `<!-- BEGIN generated: NAME ... -->` and `<!-- END generated: NAME -->` is produced here from
 //! the table the program itself uses (the bearing file's fields, the CSV header writer, the FMU
-//! variable table that writes modelDescription.xml), and the test fails when the document
+//! variable table that writes modelDescription.xml, the Python package's source for its public
+//! names, signatures and docstrings), and the test fails when the document
 //! differs. `TILTPAD_BLESS=1 cargo test --release --test docs_current` rewrites them.
 //!
 //! It lives in the FMU crate because it needs both the core and the FMU's variable table.
@@ -122,6 +123,152 @@ fn fmu_variables() -> String {
     out
 }
 
+/// The parameters of a Python signature as a call reads them: annotations dropped, defaults
+/// kept, `self` and `cls` left out.
+fn python_parameters(params: &str) -> String {
+    let mut parts = Vec::new();
+    let (mut depth, mut start) = (0i32, 0usize);
+    let bytes: Vec<char> = params.chars().collect();
+    let mut push = |p: String| {
+        let p = p.trim().to_string();
+        // `self`, `cls` and private parameters (a leading underscore) are not the caller's.
+        if p.is_empty() || p == "self" || p == "cls" || p.starts_with('_') {
+            return;
+        }
+        let (head, default) = match p.split_once('=') {
+            Some((h, d)) => (h.trim().to_string(), Some(d.trim().to_string())),
+            None => (p.clone(), None),
+        };
+        let name = head.split(':').next().unwrap_or("").trim().to_string();
+        parts.push(match default {
+            Some(d) => format!("{name}={d}"),
+            None => name,
+        });
+    };
+    for (i, c) in bytes.iter().enumerate() {
+        match c {
+            '(' | '[' | '{' => depth += 1,
+            ')' | ']' | '}' => depth -= 1,
+            ',' if depth == 0 => {
+                push(bytes[start..i].iter().collect());
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    push(bytes[start..].iter().collect());
+    if parts.last().is_some_and(|p| p == "*") {
+        parts.pop();
+    }
+    parts.join(", ")
+}
+
+/// The first sentence of a docstring's first paragraph.
+fn first_sentence(lines: &[&str]) -> String {
+    let mut text = String::new();
+    for l in lines {
+        let l = l.trim().trim_start_matches("r\"\"\"").trim_start_matches("\"\"\"");
+        let (l, last) = match l.find("\"\"\"") {
+            Some(k) => (&l[..k], true),
+            None => (l, false),
+        };
+        if l.is_empty() && !text.is_empty() {
+            break;
+        }
+        if !text.is_empty() {
+            text.push(' ');
+        }
+        text.push_str(l.trim());
+        if last {
+            break;
+        }
+    }
+    let text = text.replace("``", "`");
+    match text.find(". ") {
+        Some(k) => text[..=k].to_string(),
+        None => text,
+    }
+}
+
+/// The Python package's public names, read from its source (`python/tiltpad/*.py`): every
+/// public function, class, method and property with its parameters and the first sentence of
+/// its docstring.
+fn python_api() -> String {
+    let mut out = String::from("| call | what it is |\n|---|---|\n");
+    for (module, prefix) in [("core", "tiltpad."), ("ensemble", "tiltpad.ensemble."), ("ross", "tiltpad.ross.")] {
+        let path = format!("{ROOT}/python/tiltpad/{module}.py");
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let lines: Vec<&str> = text.lines().collect();
+        let mut class: Option<String> = None;
+        let mut i = 0;
+        while i < lines.len() {
+            let line = lines[i];
+            let indent = line.len() - line.trim_start().len();
+            let t = line.trim_start();
+            if indent == 0 && !t.is_empty() && !t.starts_with('#') && !t.starts_with('@') && !t.starts_with(')') {
+                class = None;
+            }
+            let (is_def, is_class) = (t.starts_with("def "), t.starts_with("class "));
+            let member = indent == 4 && class.is_some();
+            if !(is_def || is_class) || !(indent == 0 || member) || (is_class && indent != 0) {
+                i += 1;
+                continue;
+            }
+            let name: String =
+                t[if is_def { 4 } else { 6 }..].chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+            // The signature, over as many lines as its parentheses take.
+            let mut sig = String::new();
+            let mut j = i;
+            loop {
+                sig.push_str(lines[j].trim());
+                sig.push(' ');
+                let open = sig.matches('(').count();
+                if open == 0 || open <= sig.matches(')').count() || j + 1 >= lines.len() {
+                    break;
+                }
+                j += 1;
+            }
+            let decorator = if i > 0 { lines[i - 1].trim() } else { "" };
+            let doc_start = j + 1;
+            let doc: Vec<&str> = if lines
+                .get(doc_start)
+                .is_some_and(|l| l.trim_start().starts_with("\"\"\"") || l.trim_start().starts_with("r\"\"\""))
+            {
+                lines[doc_start..].iter().take(12).copied().collect()
+            } else {
+                Vec::new()
+            };
+            let params = sig.find('(').and_then(|a| sig.rfind(')').map(|b| (a, b)));
+            let args = |s: &str| params.map_or(String::new(), |(a, b)| python_parameters(&s[a + 1..b]));
+            let about = cell(&first_sentence(&doc));
+            if is_class {
+                if !name.starts_with('_') {
+                    class = Some(name.clone());
+                    out.push_str(&format!("| `{prefix}{name}` | {about} |\n"));
+                } else {
+                    class = Some(String::new());
+                }
+            } else if let Some(c) = class.as_ref().filter(|c| member && !c.is_empty()) {
+                if name == "__init__" {
+                    let about = if about.is_empty() { format!("makes a `{c}`") } else { about };
+                    out.push_str(&format!("| `{prefix}{c}({})` | {about} |\n", args(&sig)));
+                } else if !name.starts_with('_') {
+                    let call = if decorator == "@property" {
+                        format!("{c}.{name}")
+                    } else {
+                        format!("{c}.{name}({})", args(&sig))
+                    };
+                    out.push_str(&format!("| `{call}` | {about} |\n"));
+                }
+            } else if indent == 0 && !name.starts_with('_') {
+                out.push_str(&format!("| `{prefix}{name}({})` | {about} |\n", args(&sig)));
+            }
+            i = j + 1;
+        }
+    }
+    out
+}
+
 /// Replace (bless) or compare the block `name` of `doc`; returns a complaint when it is stale.
 fn check(doc: &str, name: &str, generated: &str) -> Option<String> {
     let path = format!("{ROOT}/{doc}");
@@ -149,6 +296,7 @@ fn generated_tables_in_the_docs_are_current() {
         ("docs/guide.md", "json-fields", json_fields()),
         ("docs/reference.md", "csv-columns", csv_columns()),
         ("docs/reference.md", "fmu-variables", fmu_variables()),
+        ("docs/reference.md", "python-api", python_api()),
     ];
     let stale: Vec<String> = blocks.iter().filter_map(|(doc, name, text)| check(doc, name, text)).collect();
     assert!(stale.is_empty(), "{}", stale.join("\n"));
