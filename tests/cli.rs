@@ -790,3 +790,62 @@ fn every_plot_draws_in_the_one_palette_and_says_what_it_shows() {
     assert!(runup.contains("disk x") && runup.contains("disk y"), "run-up legends name station and axis");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// In `simulate --plot`, every legend entry is drawn in its trace's line style: for each colour,
+/// the legend's samples (the plot's only 2-px lines, 18 px long, dashed ones in pieces) have the
+/// same styles, solid or dashed, as the traces of that colour (1-px lines: a solid trace one
+/// polyline of many points, a dashed one many short pieces).
+#[test]
+fn simulate_plot_legends_use_their_traces_line_styles() {
+    let dir = common::scratch("legend-styles");
+    let (csv, svg) = (dir.join("run.csv"), dir.join("time.svg"));
+    let (code, _, err) = tiltpad(&[
+        "simulate",
+        "examples/five-pad-jeffcott.json",
+        "--duration",
+        "0.02",
+        "--unbalance",
+        "1e-4",
+        "--output",
+        csv.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    use std::collections::{BTreeMap, BTreeSet};
+    // colour -> (legend rows: y -> pieces, trace styles)
+    let mut legend: BTreeMap<String, BTreeMap<i64, usize>> = BTreeMap::new();
+    let mut traces: BTreeMap<String, BTreeSet<&str>> = BTreeMap::new();
+    for line in text.lines().filter(|l| l.starts_with("<polyline")) {
+        let attr = |name: &str| line.split(&format!("{name}=\"")).nth(1).and_then(|t| t.split('"').next());
+        let (Some(colour), Some(width), Some(points)) = (attr("stroke"), attr("stroke-width"), attr("points")) else {
+            continue;
+        };
+        let pts: Vec<(f64, f64)> = points
+            .split_whitespace()
+            .filter_map(|p| p.split_once(',').and_then(|(x, y)| Some((x.parse().ok()?, y.parse().ok()?))))
+            .collect();
+        if colour == "#000000" || pts.len() < 2 {
+            continue;
+        }
+        match width {
+            "2" => *legend.entry(colour.into()).or_default().entry(pts[0].1 as i64).or_default() += 1,
+            "1" => {
+                let style = if pts.len() > 2 { "solid" } else { "dashed" };
+                traces.entry(colour.into()).or_default().insert(style);
+            }
+            _ => {}
+        }
+    }
+    assert!(!legend.is_empty(), "no legend samples in {}", svg.display());
+    let mut dashed = 0;
+    for (colour, rows) in &legend {
+        let styles: BTreeSet<&str> = rows.values().map(|&n| if n > 1 { "dashed" } else { "solid" }).collect();
+        dashed += styles.contains("dashed") as usize;
+        let drawn = traces.get(colour).cloned().unwrap_or_default();
+        assert_eq!(styles, drawn, "colour {colour}: legend styles {styles:?}, traces {drawn:?}");
+    }
+    assert!(dashed > 0, "the plot has dashed traces (y, fy) and their legend entries are dashed: {legend:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
