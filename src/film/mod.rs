@@ -468,16 +468,7 @@ impl PadFilm {
         }
         // Axial modes: factor each mode's tridiagonal and solve with the z-uniform load.
         modal::factor(m, &self.last.a_face, &self.last.c_node, self.grid.inv_dt2, &self.grid.eig, &mut self.last.inv_d);
-        modal::solve_uniform(
-            m,
-            &self.last.a_face,
-            self.grid.inv_dt2,
-            &self.last.inv_d,
-            &self.grid.beta,
-            &self.last.rhs,
-            &mut self.last.modes,
-        );
-        modal::to_field(m, &self.last.modes, &self.grid.sines, &mut self.last.field);
+        self.refresh_free_solution();
         let negative = self.last.field.iter().any(|&p| p < -self.properties.flooded_margin);
         self.last.last_lcp_steps = 0;
         self.last.path = match (self.grid.cavitation, negative) {
@@ -673,7 +664,8 @@ impl PadFilm {
         .map_err(|e| SolveError::NoConvergence { what: e.into(), iterations: 200, residual: f64::NAN })
     }
 
-    /// Recompute the full-film modal solution and field (after the banded path overwrote the field).
+    /// The full-film modal solution and its field from the factored modes (first solve, and again
+    /// after the banded path overwrote the field).
     fn refresh_free_solution(&mut self) {
         let m = self.grid.m;
         modal::solve_uniform(
