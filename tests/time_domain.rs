@@ -97,6 +97,16 @@ fn bridge(b: Bearing, rotor: Rotor, label: &str) {
     }
 }
 
+/// The Python package shares a `Simulation` between threads (its `pyclass` must be `Sync`) and
+/// ensembles send them to workers: a part that is not `Send + Sync` (a `Box<dyn Stepper>` once)
+/// breaks the Python build, which the Rust tests do not compile. Checked here at compile time.
+#[test]
+fn a_simulation_can_be_shared_between_threads() {
+    fn shared<T: Send + Sync>() {}
+    shared::<Simulation>();
+    shared::<SimState>();
+}
+
 #[test]
 fn bridge_nonlinear_equals_kc_for_small_harmonic_motion() {
     bridge(common::example("five-pad-lbp.json"), Rotor::rigid(100.0), "rigid pivots");

@@ -197,7 +197,10 @@ impl Carried {
 /// reads the state and the outputs at the time reached from it. A method that lands exactly on
 /// the time asked for keeps none: the state is `Point::y`, the outputs are the `Ode`'s last
 /// evaluation (at that time).
-pub trait Stepper: Send {
+///
+/// `Send + Sync` because a `Simulation` holds one and is shared across threads (the Python
+/// package's `Simulation` is a `pyclass`, which must be `Sync`; an ensemble sends them to workers).
+pub trait Stepper: Send + Sync {
     fn kind(&self) -> IntegratorKind;
 
     /// Whether the method keeps a [`StepMemory`] between advances.
