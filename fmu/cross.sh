@@ -12,7 +12,8 @@
 # the paths of the libraries it built, one a line, on stdout; everything else goes to stderr.
 # `tiltpad fmu ... --platforms linux64,win64,aarch64-linux` looks for them there.
 #
-# Why this route: rustup's targets are not available offline, but Debian's rustc-web (1.96) ships
+# Why this route: rustup's targets are not available offline, but Debian's rustc-web (1.96 in
+# bookworm-security; bookworm's own is 1.85, too old: the script upgrades it) ships
 # the standard library's source (rust-web-src), so cargo can build std for any target
 # (-Z build-std, allowed on a stable compiler by RUSTC_BOOTSTRAP=1), and mingw-w64 and the
 # aarch64 gcc link. panic_abort is built beside std because std names it; the FMU itself keeps
@@ -48,15 +49,34 @@ missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if [[ ${#missing[@]} -gt 0 ]]; then
-    echo "fmu/cross.sh: installing ${missing[*]}" >&2
+# The workspace's rust-version: Debian's rustc-web must be at least that. A machine's package
+# lists can be older than its archive (bookworm's own rustc-web is 1.85, bookworm-security's
+# 1.96): then the lists are updated and rustc-web upgraded.
+required="$(sed -n 's/^rust-version *= *"\(.*\)"/\1/p' Cargo.toml | head -1)"
+rustc_version() { /usr/bin/rustc --version 2>/dev/null | awk '{print $2}'; }
+rustc_ok() {
+    local v
+    v="$(rustc_version)"
+    [[ -n "$v" && "$(printf '%s\n%s\n' "$required" "$v" | sort -V | head -1)" == "$required" ]]
+}
+want=("${missing[@]}")
+rustc_ok || want+=(rustc-web cargo-web rust-web-src)
+if [[ ${#want[@]} -gt 0 ]]; then
+    echo "fmu/cross.sh: installing ${want[*]}" >&2
     if [[ $(id -u) -eq 0 ]]; then sudo=(); elif command -v sudo > /dev/null; then sudo=(sudo -n); else sudo=(none); fi
-    if [[ ${sudo[0]:-} == none ]] \
-        || ! { "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2 \
-            || { "${sudo[@]}" apt-get update -qq >&2 && "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2; }; }; then
-        echo "fmu/cross.sh: cannot install ${missing[*]} with apt-get (needs root or sudo and a Debian archive)" >&2
+    install() { "${sudo[@]}" apt-get install -y -qq --no-install-recommends "$@" >&2; }
+    update() { "${sudo[@]}" apt-get update -qq >&2; }
+    if [[ ${sudo[0]:-} == none ]] || ! { install "${want[@]}" || { update && install "${want[@]}"; }; }; then
+        echo "fmu/cross.sh: cannot install ${want[*]} with apt-get (needs root or sudo and a Debian archive)" >&2
         exit 3
     fi
+    if ! rustc_ok; then
+        update && install rustc-web cargo-web rust-web-src || true
+    fi
+fi
+if ! rustc_ok; then
+    echo "fmu/cross.sh: Debian's rustc-web is $(rustc_version), the workspace needs $required or later (rust-version in Cargo.toml); apt-get update && apt-get install rustc-web cargo-web rust-web-src" >&2
+    exit 1
 fi
 
 export TILTPAD_CROSS_TARGET="${TILTPAD_CROSS_TARGET:-$HOME/.cache/tiltpad/cross-target}"
