@@ -177,6 +177,7 @@ fn write_comparison(
         y_label: "damped frequency [Hz]".into(),
         series,
         width: 100.0,
+        equal_axes: false,
     };
     let mut series: Vec<(String, [u8; 3], Vec<[f64; 2]>)> = linear
         .log_decrement
@@ -195,6 +196,7 @@ fn write_comparison(
         y_label: "least log decrement".into(),
         series,
         width: 100.0,
+        equal_axes: false,
     };
     // kxx and bxx against the whirl frequency: KC's curve, the synchronous constant, the first
     // mode and 1× marked.
@@ -213,6 +215,7 @@ fn write_comparison(
                 ("_1×".into(), [120, 120, 120], hz(linear.spin_hz)),
             ],
             width: 100.0,
+            equal_axes: false,
         }
     };
     let kxx = coefficient("kxx", "MN/m", &linear.kxx, linear.sync.0);
@@ -257,6 +260,7 @@ fn write_comparison(
         y_label: "log10 amplitude [µm], 0-peak".into(),
         series,
         width: 260.0,
+        equal_axes: false,
     };
     let runs: Vec<(Run, Vec<tiltpad::dynamics::Outputs>)> = MODELS.into_iter().map(Run::of).zip(states).collect();
     Comparison::write(

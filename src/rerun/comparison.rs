@@ -103,6 +103,9 @@ pub struct Plot {
     /// The frame's width, its height 60 (100: a plot in a grid cell; wider for a plot across a
     /// column).
     pub width: f64,
+    /// One scale on both axes, symmetric about 0 (a polar plot: the frame is square whatever
+    /// `width` says).
+    pub equal_axes: bool,
 }
 
 /// How the comparison's views are scaled and how long the trails are.
@@ -664,36 +667,7 @@ impl Comparison {
 
     /// A static x–y plot under `plots/{name}`.
     fn plot(&self, name: &str, plot: &Plot) -> Result<(), String> {
-        let pts = plot.series.iter().flat_map(|s| s.2.iter());
-        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-        for p in pts {
-            x0 = x0.min(p[0]);
-            x1 = x1.max(p[0]);
-            y0 = y0.min(p[1]);
-            y1 = y1.max(p[1]);
-        }
-        if !(x1 > x0) || !(y1 >= y0) {
-            return Ok(());
-        }
-        let (xs, ys) = (ticks(x0, x1, 4.0 * (plot.width / 100.0).sqrt()), ticks(y0.min(0.0), y1, 4.0));
-        let frame = Frame { x: (xs[0], xs[xs.len() - 1]), y: (ys[0], ys[ys.len() - 1]), size: (plot.width, 60.0) };
-        let base = format!("plots/{name}");
-        frame.axes(&self.rec, &base, &xs, &ys, &plot.x_label, &plot.y_label)?;
-        let mut legend = Vec::new();
-        for (k, (label, c, points)) in plot.series.iter().enumerate() {
-            let colour = Color::from_rgb(c[0], c[1], c[2]);
-            let strip: Vec<[f32; 2]> = points.iter().map(|p| frame.screen(p[0], p[1])).collect();
-            self.rec
-                .log_static(
-                    format!("{base}/series_{k}"),
-                    &LineStrips2D::new([strip]).with_colors([colour]).with_radii([Radius::new_ui_points(1.5)]),
-                )
-                .map_err(err)?;
-            if !label.starts_with('_') {
-                legend.push((label.clone(), colour));
-            }
-        }
-        frame.legend(&self.rec, &base, &legend)
+        draw_plot(&self.rec, &format!("plots/{name}"), plot)
     }
 
     /// The summary text (Markdown).
@@ -903,9 +877,10 @@ impl Frame {
     }
 
     fn legend(&self, rec: &RecordingStream, base: &str, entries: &[(String, Color)]) -> Result<(), String> {
-        // A column right of the box.
+        // A column right of the box, far enough out that the labels, which the viewer centres on
+        // their dots, clear the frame (at 8 units they covered the data's right end).
         let (w, h) = (self.size.0 as f32, -self.size.1 as f32);
-        let pos: Vec<[f32; 2]> = (0..entries.len()).map(|k| [w + 8.0, h + 6.0 + 9.0 * k as f32]).collect();
+        let pos: Vec<[f32; 2]> = (0..entries.len()).map(|k| [w + 18.0, h + 6.0 + 9.0 * k as f32]).collect();
         rec.log_static(
             format!("{base}/legend"),
             &Points2D::new(pos)
@@ -918,12 +893,55 @@ impl Frame {
         // keeps its labels (centred on their dots) inside the view.
         rec.log_static(
             format!("{base}/legend_extent"),
-            &Points2D::new([[w + 24.0, h], [w + 24.0, 0.0]])
+            &Points2D::new([[w + 36.0, h], [w + 36.0, 0.0]])
                 .with_colors([Color::from_unmultiplied_rgba(0, 0, 0, 0)])
                 .with_radii([Radius::new_ui_points(0.1)]),
         )
         .map_err(err)
     }
+}
+
+/// A static x–y plot under `base` (its axes, series and legend; logged again, it replaces the
+/// last one): the comparison's plots and a stream's plots against speed.
+pub(super) fn draw_plot(rec: &RecordingStream, base: &str, plot: &Plot) -> Result<(), String> {
+    let pts = plot.series.iter().flat_map(|s| s.2.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for p in pts {
+        x0 = x0.min(p[0]);
+        x1 = x1.max(p[0]);
+        y0 = y0.min(p[1]);
+        y1 = y1.max(p[1]);
+    }
+    let (xs, ys, size) = if plot.equal_axes {
+        let r = x0.abs().max(x1.abs()).max(y0.abs()).max(y1.abs());
+        if !(r > 0.0) || !r.is_finite() {
+            return Ok(());
+        }
+        let t = ticks(-r, r, 4.0);
+        (t.clone(), t, (60.0, 60.0))
+    } else {
+        if !(x1 > x0) || !(y1 >= y0) {
+            return Ok(());
+        }
+        let xs = ticks(x0, x1, 4.0 * (plot.width / 100.0).sqrt());
+        (xs, ticks(y0.min(0.0), y1, 4.0), (plot.width, 60.0))
+    };
+    let frame = Frame { x: (xs[0], xs[xs.len() - 1]), y: (ys[0], ys[ys.len() - 1]), size };
+    frame.axes(rec, base, &xs, &ys, &plot.x_label, &plot.y_label)?;
+    let mut legend = Vec::new();
+    for (k, (label, c, points)) in plot.series.iter().enumerate() {
+        let colour = Color::from_rgb(c[0], c[1], c[2]);
+        let strip: Vec<[f32; 2]> = points.iter().map(|p| frame.screen(p[0], p[1])).collect();
+        rec.log_static(
+            format!("{base}/series_{k}"),
+            &LineStrips2D::new([strip]).with_colors([colour]).with_radii([Radius::new_ui_points(1.5)]),
+        )
+        .map_err(err)?;
+        if !label.starts_with('_') {
+            legend.push((label.clone(), colour));
+        }
+    }
+    frame.legend(rec, base, &legend)
 }
 
 /// The smallest 1, 2 or 5 times a power of ten not below `x` (> 0).

@@ -26,6 +26,11 @@
 //!   revolution's 1× component of x, as a tracking filter gives it (the window's mean removed):
 //!   amplitude [µm, 0-peak] and phase [°] with x = A cos(φ + phase), φ the shaft angle; a run-up's
 //!   Bode plot against time, the speed panel beside it.
+//! - `plots/bode_amplitude`, `plots/bode_phase`, `plots/polar`: the same revolutions against
+//!   speed (amplitude [µm, 0-peak] and phase lag [°], −phase in (−90°, 270°]: a run-up's Bode plot) and
+//!   as a polar plot (the phasor A e^{−i lag} [µm], real part right), journal and disk; drawn
+//!   again every [`ONE_X_REDRAW`] revolutions and at [`Streamer::finish`]. A stream whose speed
+//!   changes when it opens shows them first, beside the plots against time and the polar plot.
 //! - `events`: the start, a speed change's start and end and each 1000 rpm it passes, film
 //!   warnings (below 3× the stop limit), a raised pressure range, stops.
 //! - `summary` (Markdown: the case and its static values) and `static_values` (the same in SI
@@ -210,6 +215,11 @@ pub struct Streamer {
     warn_film: f64,
     /// Per run: the envelopes' open window.
     windows: Vec<Window>,
+    /// Per run and station (journal, disk): each revolution's speed [rpm], 1× amplitude [µm]
+    /// and phase lag [°] (see [`phase_lag`]), for the plots against speed and the polar plot.
+    one_x_history: Vec<[Vec<[f64; 3]>; 2]>,
+    /// The speed changes when the stream opens (a run-up): the plots against speed lead.
+    run_up: bool,
 }
 
 /// A run's open envelope window: the angle [rad] turned since it opened, the last state's time
@@ -237,6 +247,17 @@ fn one_x(sums: [f64; 5], n: usize) -> (f64, f64) {
 /// States kept in each orbit and trail.
 const TRAIL: usize = 200;
 
+/// Revolutions between two drawings of the plots against speed.
+const ONE_X_REDRAW: usize = 10;
+
+/// The phase lag [°] of x = A cos(φ + p), −p, in (−90°, 270°]: a run-up's lag rises from near
+/// 0 through 90° at a critical speed towards 180° without a jump. (Not unwrapped from revolution
+/// to revolution: past a lightly damped critical the free whirl beats with 1× and turns the
+/// phase through full circles, which unwrapping would pile up into thousands of degrees.)
+fn phase_lag(p: f64) -> f64 {
+    (90.0 - p).rem_euclid(360.0) - 90.0
+}
+
 /// Line widths [UI points], the same whatever the data's size: orbits and trails, the pads and
 /// the journal in the bearing view, the axes.
 const ORBIT_WIDTH: f32 = 1.5;
@@ -255,6 +276,7 @@ impl Streamer {
         every: usize,
         warn_film: f64,
         time: f64,
+        run_up: bool,
     ) -> Result<Self, String> {
         let rec = target.open("tiltpad")?;
         let magnification = film_magnification(bearing);
@@ -275,6 +297,8 @@ impl Streamer {
             warned: vec![false; runs.len()],
             warn_film,
             windows: vec![Window { time: f64::NAN, ..Window::default() }; runs.len()],
+            one_x_history: vec![[Vec::new(), Vec::new()]; runs.len()],
+            run_up,
         };
         s.statics_entities()?;
         s.blueprint()?;
@@ -299,7 +323,8 @@ impl Streamer {
     /// demonstration open a stream.
     pub fn for_simulation(target: &Target, sim: &Simulation, runs: &[&str], every: usize) -> Result<Self, String> {
         let statics = Statics::of(sim);
-        Self::new(target, sim.bearing(), statics, runs, every, 3.0 * sim.min_film_limit(), sim.state().time)
+        let run_up = !matches!(sim.inputs().speed, crate::dynamics::SpeedProfile::Constant(_));
+        Self::new(target, sim.bearing(), statics, runs, every, 3.0 * sim.min_film_limit(), sim.state().time, run_up)
     }
 
     /// Log the current state of `sim` as run `run`; its pressure fields are computed only for
@@ -453,13 +478,25 @@ impl Streamer {
             top.push(Spatial2DView::new("disk orbit [µm]").with_origin("orbit_disk").into());
         }
         top.push(Spatial2DView::new(format!("bearing: film ×{m}, load down")).with_origin("bearing").into());
-        top.push(
-            Vertical::new([
-                TimeSeriesView::new("1× amplitude of x [µm, 0-peak]").with_origin("bode/amplitude").into(),
-                TimeSeriesView::new("1× phase of x [°], x = A cos(φ + phase)").with_origin("bode/phase").into(),
-            ])
-            .into(),
-        );
+        // The 1× response three ways: against time (as it comes), against speed (a run-up's Bode
+        // plot) and as a polar plot; a run-up opens on the plots against speed.
+        let against_time = Vertical::new([
+            TimeSeriesView::new("1× amplitude of x [µm, 0-peak]").with_origin("bode/amplitude").into(),
+            TimeSeriesView::new("1× phase of x [°], x = A cos(φ + phase)").with_origin("bode/phase").into(),
+        ])
+        .with_name("1× against time");
+        let against_speed = Vertical::new([
+            Spatial2DView::new("1× amplitude of x against speed").with_origin("plots/bode_amplitude").into(),
+            Spatial2DView::new("1× phase lag of x against speed").with_origin("plots/bode_phase").into(),
+        ])
+        .with_name("1× against speed");
+        let polar = Spatial2DView::new("1× of x, polar [µm]").with_origin("plots/polar").into();
+        let tabs = if self.run_up {
+            vec![against_speed.into(), against_time.into(), polar]
+        } else {
+            vec![against_time.into(), polar, against_speed.into()]
+        };
+        top.push(Tabs::new(tabs).into());
         top.push(
             Vertical::new([
                 TextDocumentView::new("summary").with_origin("summary").into(),
@@ -627,8 +664,59 @@ impl Streamer {
             let (a, p) = one_x(std::mem::take(&mut w.one_x[k]), w.count);
             let _ = self.rec.log(format!("bode/amplitude/{station}/{name}"), &Scalars::single(a * 1e6));
             let _ = self.rec.log(format!("bode/phase/{station}/{name}"), &Scalars::single(p));
+            let history = &mut self.one_x_history[run][k];
+            history.push([crate::geometry::rad_s_to_rpm(o.speed), a * 1e6, phase_lag(p)]);
         }
         w.count = 0;
+        // The plots against speed grow with the run: drawn again every few revolutions (each
+        // drawing replaces the last) and at the end (`finish`).
+        if self.one_x_history[run][0].len().is_multiple_of(ONE_X_REDRAW) {
+            self.one_x_plots();
+        }
+    }
+
+    /// The 1× plots against speed (amplitude, phase lag) and the polar plot of every run and
+    /// station from the revolutions so far.
+    fn one_x_plots(&self) {
+        let mut amplitude = Vec::new();
+        let mut phase = Vec::new();
+        let mut polar = Vec::new();
+        for (run, stations) in self.one_x_history.iter().enumerate() {
+            for (k, history) in stations.iter().enumerate() {
+                if history.is_empty() {
+                    continue;
+                }
+                let station = ["journal", "disk"][k];
+                let label =
+                    if self.runs.len() > 1 { format!("{station}, {}", self.runs[run]) } else { station.to_string() };
+                let c = [crate::palette::JOURNAL, crate::palette::DISK][k];
+                amplitude.push((label.clone(), c, history.iter().map(|h| [h[0], h[1]]).collect()));
+                phase.push((label.clone(), c, history.iter().map(|h| [h[0], h[2]]).collect()));
+                // x = A cos(φ − lag) = Re(A e^{−i lag} e^{iφ}): the phasor A e^{−i lag}, real
+                // part right, imaginary part up, as a polar (Nyquist) plot is read.
+                polar.push((
+                    label,
+                    c,
+                    history.iter().map(|h| [h[1] * h[2].to_radians().cos(), -h[1] * h[2].to_radians().sin()]).collect(),
+                ));
+            }
+        }
+        let plot = |title: &str, x: &str, y: &str, series, equal_axes| comparison::Plot {
+            title: title.into(),
+            x_label: x.into(),
+            y_label: y.into(),
+            series,
+            width: 100.0,
+            equal_axes,
+        };
+        let plots = [
+            ("bode_amplitude", plot("1× amplitude", "speed [rpm]", "µm, 0-peak", amplitude, false)),
+            ("bode_phase", plot("1× phase lag", "speed [rpm]", "lag [°]", phase, false)),
+            ("polar", plot("1× polar", "re [µm]", "im [µm]", polar, true)),
+        ];
+        for (name, p) in &plots {
+            let _ = comparison::draw_plot(&self.rec, &format!("plots/{name}"), p);
+        }
     }
 
     /// The bearing view: pads at their tilts, the journal and its trail, the film magnified.
@@ -742,8 +830,10 @@ impl Streamer {
         }
     }
 
-    /// Flush everything to the sink (call before exiting).
+    /// Draw the plots against speed with every revolution so far and flush everything to the
+    /// sink (call before exiting).
     pub fn finish(&self) {
+        self.one_x_plots();
         let _ = self.rec.flush_blocking();
     }
 }

@@ -36,6 +36,7 @@ data = {}
 statics = {}
 styles = {}  # series entity -> (colour, width)
 ranges = []  # the pressure maps' colour ranges
+strips = {}  # static line strips of the plots against speed: entity -> the last one logged
 for c in chunks:
     path = str(c.entity_path)
     # Rows on the simulated-time timeline (static rows, such as a series' style, have none).
@@ -51,6 +52,10 @@ for c in chunks:
         colours = batch.column("SeriesLines:colors").to_pylist()[0]
         widths = batch.column("SeriesLines:widths").to_pylist()[0] if "SeriesLines:widths" in batch.schema.names else None
         styles[path] = (colours[0] if colours else None, widths[0] if widths else None)
+    if path.startswith("/plots/") and "LineStrips2D:strips" in batch.schema.names:
+        logged = [v for v in batch.column("LineStrips2D:strips").to_pylist() if v]
+        if logged:
+            strips[path] = logged[-1][0]
     if path.startswith("/pressure/"):
         if "Tensor:value_range" not in batch.schema.names:
             fail(f"{path}: a pressure map without a colour range")
@@ -151,6 +156,26 @@ if "angle" in table[0]:
     if abs(amp[-1][1] - a_csv) > 1e-4 * a_csv or abs(phase[-1][1] - p_csv) > 1e-2:
         fail(f"1x of journal x: recording {amp[-1][1]} um, {phase[-1][1]} deg; CSV {a_csv} um, {p_csv} deg")
     one_x = [round(a_csv, 4), round(p_csv, 2)]
+    # The plots against speed and the polar plot (redrawn at the end with every revolution):
+    # one point per revolution, the polar plot's radii in proportion to the amplitudes and its
+    # angles the phase series' (the phasor A e^{-i lag}, lag = -p), up to float32 screen
+    # coordinates.
+    for name in ("bode_amplitude", "bode_phase", "polar"):
+        got = strips.get(f"/plots/{name}/series_0")
+        if got is None or len(got) != len(amp):
+            fail(f"/plots/{name}: {None if got is None else len(got)} points for {len(amp)} revolutions")
+    # The polar frame is 60 x 60 screen units, symmetric about the origin (its centre, at (30,
+    # -30)), data y up along screen -y (Rerun's 2-D views have y down).
+    polar = [(q[0] - 30.0, -(q[1] + 30.0)) for q in strips["/plots/polar/series_0"]]
+    radii = [math.hypot(*q) for q in polar]
+    big = [k for k in range(len(amp)) if amp[k][1] > 0.05 * max(a for _, a in amp)]
+    scale = [radii[k] / amp[k][1] for k in big]
+    if max(scale) - min(scale) > 1e-4 * max(scale):
+        fail(f"polar radii not proportional to the 1x amplitudes: scale {min(scale)}..{max(scale)}")
+    for k in big:
+        d = math.degrees(math.atan2(polar[k][1], polar[k][0])) - phase[k][1]
+        if abs((d + 180) % 360 - 180) > 0.05:
+            fail(f"polar angle at revolution {k}: {math.degrees(math.atan2(polar[k][1], polar[k][0]))} deg, phase {phase[k][1]} deg")
 print(json.dumps({"entities": len(rows), "rows_per_series": expected, "pressure_rows": expected_pressure,
                   "events": rows.get("/events"), "pressure_range_mpa": stated, "largest_difference_m": worst,
                   "one_x_um_deg": one_x}))
