@@ -1,7 +1,8 @@
 //! `tiltpad modes` and `simulate` on machine files (a rotor of matrices on its bearings,
 //! examples/machine/): the two-bearing form of the Jeffcott example shares its weight equally and
 //! has the Jeffcott rotor's modes; the one-bearing Jeffcott rotor written as matrices runs as the
-//! Jeffcott example does; bad machine files are refused by field and file.
+//! Jeffcott example does, and so does the two-bearing form at both its bearings; bad machine
+//! files are refused by field and file.
 
 use std::process::Command;
 
@@ -70,9 +71,46 @@ fn the_jeffcott_rotor_as_matrices_runs_as_the_jeffcott_example() {
             assert!((a[i] - b[k]).abs() <= 1e-8 * b[k].abs().max(1e-6), "{p}: {} against {}", a[i], b[k]);
         }
     }
-    // Several bearings are not (yet) in the time domain: said so, by field.
-    let (code, _, err) = tiltpad(&["simulate", "examples/machine/symmetric-two-bearings.json", "--duration", "0.01"]);
-    assert!(code != 0 && err.contains("`bearings` = 2 bearings") && err.contains("one bearing"), "{err}");
+}
+
+#[test]
+fn the_symmetric_rotor_on_two_bearings_runs_as_the_jeffcott_example_at_both() {
+    let common = ["--duration", "0.01", "--output-interval", "0.001"];
+    let (c1, two, e1) = tiltpad(&[&["simulate", "examples/machine/symmetric-two-bearings.json"][..], &common].concat());
+    let (c2, j, e2) =
+        tiltpad(&[&["simulate", "examples/five-pad-jeffcott.json", "--unbalance", "1e-3"][..], &common].concat());
+    assert!(c1 == 0 && c2 == 0, "{e1} {e2}");
+    let header: Vec<&str> = two.lines().next().unwrap().split(',').collect();
+    let jheader: Vec<&str> = j.lines().next().unwrap().split(',').collect();
+    for c in ["node0_x", "node2_x", "node1_x", "b0_fx", "b2_fx", "b0_min_film", "b2_pad5_tilt", "b2_squeeze_flow"] {
+        assert!(header.contains(&c), "{c} not in {header:?}");
+    }
+    // Both bearings' journals and films as the Jeffcott example's one (the orbit is 1e-2 Cp):
+    // the runs differ by the integrator's error at rtol 1e-6 in two assemblies, observed 3.8e-12
+    // m (3.4e-8 Cp) on positions, 0.12 N (1.1e-5) on forces, 3.7e-11 rad on tilts; allowed
+    // about four times that.
+    let pairs = [
+        ("node0_x", "x", 1.5e-11),
+        ("node0_y", "y", 1.5e-11),
+        ("node2_x", "x", 1.5e-11),
+        ("node2_y", "y", 1.5e-11),
+        ("b0_fx", "fx", 0.5),
+        ("b2_fx", "fx", 0.5),
+        ("b2_fy", "fy", 0.5),
+        ("b2_pad1_tilt", "pad1_tilt", 1.5e-10),
+    ];
+    let rows = two.lines().zip(j.lines()).skip(1);
+    let mut n = 0;
+    for (a, b) in rows {
+        let (a, b): (Vec<f64>, Vec<f64>) =
+            (a.split(',').map(|v| v.parse().unwrap()).collect(), b.split(',').map(|v| v.parse().unwrap()).collect());
+        for (p, q, tol) in pairs {
+            let (i, k) = (header.iter().position(|h| *h == p).unwrap(), jheader.iter().position(|h| *h == q).unwrap());
+            assert!((a[i] - b[k]).abs() <= tol, "{p}: {} against {}", a[i], b[k]);
+        }
+        n += 1;
+    }
+    assert_eq!(n, 11);
 }
 
 #[test]

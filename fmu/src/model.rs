@@ -1095,6 +1095,7 @@ mod tests {
                 outlet: 17.0,
                 squeeze: 18.0,
             },
+            others: vec![],
         };
         let v = |out| output_value(&o, out, 0, 1e-5);
         assert_eq!(v(Output::Journal(Motion::Vy)), 6.0);

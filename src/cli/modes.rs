@@ -180,10 +180,12 @@ fn print(format: Format, results: &[ModelModes], header: &str) {
 }
 
 /// `tiltpad modes MACHINE.json`: the whole rotor on its bearings at their shared static
-/// equilibrium. On one bearing the synchronous and the KC model (pad DOFs kept); on several, the
-/// synchronous model (the bearings' eight coefficients at their equilibria).
+/// equilibrium, with the synchronous model (the bearings' eight coefficients at their equilibria)
+/// and the KC model (pad DOFs kept: the Jacobian of the time domain's linear system).
 fn run_machine(a: &Args, m: tiltpad::config::machine::Machine) -> Result<(), Failure> {
-    use tiltpad::dynamics::machine::{machine_equilibrium, machine_modes, machine_threshold};
+    use tiltpad::dynamics::machine::{
+        machine_equilibrium, machine_kc_modes, machine_kc_threshold, machine_modes, machine_threshold,
+    };
     let rpm = super::rotor::machine_speed_rpm(&m, a.speed_rpm)?;
     let omega = rpm_to_rad_s(rpm);
     let mut models: Vec<BearingModel> = m.bearings.iter().map(|(_, b)| BearingModel::new(b.clone())).collect();
@@ -208,13 +210,22 @@ fn run_machine(a: &Args, m: tiltpad::config::machine::Machine) -> Result<(), Fai
             })
             .collect()
     } else {
-        let all = machine_modes(rotor, &models, &eq, q);
-        vec![ModelModes {
-            model: ModelKind::Synchronous.name(),
-            modes: all.iter().filter(|m| m.frequency > 0.0).map(describe).collect(),
-            overdamped: all.iter().filter(|m| m.frequency == 0.0).count(),
-            threshold_cross_coupling: machine_threshold(rotor, &models, &eq),
-        }]
+        let sync = machine_modes(rotor, &models, &eq, q);
+        let kc = machine_kc_modes(rotor, &models, &eq, q);
+        vec![
+            ModelModes {
+                model: ModelKind::Synchronous.name(),
+                modes: sync.iter().filter(|m| m.frequency > 0.0).map(describe).collect(),
+                overdamped: sync.iter().filter(|m| m.frequency == 0.0).count(),
+                threshold_cross_coupling: machine_threshold(rotor, &models, &eq),
+            },
+            ModelModes {
+                model: ModelKind::Kc.name(),
+                modes: kc.iter().filter(|m| m.frequency > 0.0).map(describe).collect(),
+                overdamped: kc.iter().filter(|m| m.frequency == 0.0).count(),
+                threshold_cross_coupling: machine_kc_threshold(rotor, &models, &eq),
+            },
+        ]
     };
     let loads: Vec<String> = rotor
         .bearing_nodes

@@ -119,7 +119,7 @@ fn write_row(columns: &[String], values: &[f64], out: &mut dyn Write) -> std::io
         if k > 0 {
             line.push(',');
         }
-        match name.as_str() {
+        match record::quantity(name) {
             "speed_rpm" => {
                 let _ = write!(line, "{v:.6}");
             }
@@ -155,7 +155,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     settings.integrator = a.integrator.into();
     let store = std::sync::Arc::new(tiltpad::table_cache::DiskStore::default_place());
     let mut sim = if let Some(m) = super::rotor::machine(&a.rotor)? {
-        // A rotor of matrices on one bearing; its statics load the bearing.
+        // A rotor of matrices on its bearings; its statics load them.
         if a.unbalance.is_some() {
             return Err(InputError::new(
                 "--unbalance",
@@ -164,23 +164,22 @@ pub fn run(a: &Args) -> Result<(), Failure> {
             )
             .into());
         }
-        if m.bearings.len() != 1 {
-            return Err(InputError::new(
-                "bearings",
-                format!("{} bearings", m.bearings.len()),
-                "one bearing in the time domain (several: `tiltpad modes` for now)",
-            )
-            .in_file(a.rotor.config.display())
-            .into());
-        }
         let speed = match &a.speed_profile {
             Some(p) => super::inputs::speed_profile(p)?,
             None => SpeedProfile::constant_rpm(super::rotor::machine_speed_rpm(&m, a.speed_rpm)?)?,
         };
-        let bearing = m.bearings[0].1.clone();
-        print_warnings(&plausibility::check(&bearing, None));
+        for (_, b) in &m.bearings {
+            print_warnings(&plausibility::check(b, None));
+        }
         let inputs = Inputs { speed, static_load: [0.0; 2], external: [0.0, 0.0], harmonics };
-        Simulation::new_with_store(bearing, m.rotor, kind, inputs, settings, store).map_err(sim_failure)?
+        if m.bearings.len() == 1 {
+            let bearing = m.bearings[0].1.clone();
+            Simulation::new_with_store(bearing, m.rotor, kind, inputs, settings, store).map_err(sim_failure)?
+        } else {
+            // Every bearing with the model of `--model`; the first bearing's node is the journal.
+            let bearings = m.bearings.iter().map(|(_, b)| (b.clone(), kind)).collect();
+            Simulation::machine(&m.rotor, bearings, inputs, settings, store).map_err(sim_failure)?
+        }
     } else {
         let s = setup(&a.rotor, a.unbalance)?;
         let speed = match &a.speed_profile {

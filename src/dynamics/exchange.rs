@@ -48,6 +48,11 @@ impl Simulation {
         if self.system.prescribed {
             return Err("a bearing element's journal is its caller's input, not a state".into());
         }
+        if !self.system.others.is_empty() {
+            return Err(
+                "a rotor on several bearings is integrated in the core only (not by a host) in this version".into()
+            );
+        }
         if self.system.layout.massless != Massless::Condensed {
             return Err("massless pad rates must be condensed (massless = condensed)".into());
         }
@@ -218,6 +223,6 @@ impl Simulation {
         self.pack();
         let omega = self.inputs.speed.at(self.state.time).0;
         let y = self.y.clone();
-        self.system.min_film_of(omega, &y) - self.system.min_film
+        self.system.film_margin(omega, &y)
     }
 }

@@ -2,6 +2,10 @@
 //! else.
 //!
 //! `y = [φ | journal x, y, ẋ, ẏ | rotor states (the disk of a Jeffcott rotor) | pad block]`.
+//! A rotor of matrices on several bearings has one pad block per bearing, in the order of its
+//! bearing nodes; the bearings after the first keep their journal's x, y, ẋ, ẏ (four
+//! consecutive states) among the rotor's states, and are described by the views in
+//! [`StateLayout::others`].
 //! The pad block holds, for every tilting pad, its tilt δ, and its tilt rate δ̇ when the tilt
 //! has inertia, then the pivot deflection ξ and its rate when the pivot is flexible. A massless
 //! DOF's rate is either solved inside every evaluation from its constraint (the *condensed* form)
@@ -50,6 +54,10 @@ pub struct StateLayout {
     pub rotor_len: usize,
     pub pads: Vec<PadSlots>,
     pub massless: Massless,
+    /// The bearings after the first (a rotor of matrices on several bearings): each one's view
+    /// of the state vector, its `journal` the start of its journal's x, y, ẋ, ẏ among the rotor
+    /// states and its `pads` its own pad block (absolute indices); empty on one bearing.
+    pub others: Vec<StateLayout>,
     len: usize,
 }
 
@@ -91,7 +99,52 @@ impl StateLayout {
                 s
             })
             .collect();
-        StateLayout { journal, rotor, rotor_len, pads, massless, len: n }
+        StateLayout { journal, rotor, rotor_len, pads, massless, others: Vec::new(), len: n }
+    }
+
+    /// Append another bearing's pad block to the state vector, its journal's x, y, ẋ, ẏ at
+    /// `journal` (among the rotor states), and keep its view in [`others`](Self::others).
+    pub fn add_bearing(&mut self, b: &Bearing, journal: usize, pad_dofs: bool) {
+        debug_assert!(journal >= self.rotor && journal + 4 <= self.rotor + self.rotor_len);
+        // The bearing's slots as if its block started right after the rotor states, shifted.
+        let own = StateLayout::new(b, self.rotor_len, pad_dofs, self.massless);
+        let shift = self.len - own.pad_block();
+        let moved = |o: Option<usize>| o.map(|i| i + shift);
+        let pads: Vec<PadSlots> = own
+            .pads
+            .iter()
+            .map(|s| PadSlots {
+                tilt: moved(s.tilt),
+                tilt_rate: moved(s.tilt_rate),
+                pivot: moved(s.pivot),
+                pivot_rate: moved(s.pivot_rate),
+                ..*s
+            })
+            .collect();
+        self.len += own.len - own.pad_block();
+        let view = StateLayout {
+            journal,
+            rotor: self.rotor,
+            rotor_len: self.rotor_len,
+            pads,
+            massless: self.massless,
+            others: Vec::new(),
+            len: self.len,
+        };
+        self.others.push(view);
+        for o in &mut self.others {
+            o.len = self.len;
+        }
+    }
+
+    /// Every bearing's pad slots, the first bearing's first.
+    pub fn all_pads(&self) -> impl Iterator<Item = &PadSlots> {
+        self.pads.iter().chain(self.others.iter().flat_map(|o| o.pads.iter()))
+    }
+
+    /// The number of bearings (1 + the others).
+    pub fn bearings(&self) -> usize {
+        1 + self.others.len()
     }
 
     /// Length of the state vector.
@@ -111,7 +164,7 @@ impl StateLayout {
     /// True for rows whose mass-matrix entry is 0 (constraint residuals).
     pub fn algebraic(&self) -> Vec<bool> {
         let mut a = vec![false; self.len];
-        for s in &self.pads {
+        for s in self.all_pads() {
             if let (true, Some(i)) = (s.tilt_algebraic, s.tilt_rate) {
                 a[i] = true;
             }
@@ -124,6 +177,6 @@ impl StateLayout {
 
     /// True when any row is algebraic.
     pub fn has_algebraic(&self) -> bool {
-        self.pads.iter().any(|s| s.tilt_algebraic || s.pivot_algebraic)
+        self.all_pads().any(|s| s.tilt_algebraic || s.pivot_algebraic)
     }
 }

@@ -139,8 +139,6 @@ fn with_q(rotor: &dyn RotorSpec, q: f64) -> Box<dyn RotorModel> {
 
 /// The state matrix at the equilibrium without the rotor angle, and the layout it follows.
 fn state_matrix(sys: &mut System, eq: &Equilibrium) -> DMatrix<f64> {
-    let inputs =
-        Inputs { speed: SpeedProfile::Constant(eq.omega), static_load: eq.load, external: [0.0; 2], harmonics: vec![] };
     let n = sys.len();
     let mut y = vec![0.0; n];
     let l = &sys.layout;
@@ -156,10 +154,19 @@ fn state_matrix(sys: &mut System, eq: &Equilibrium) -> DMatrix<f64> {
             y[i] = p.pivot;
         }
     }
-    let rates = vec![Default::default(); eq.pads.len()];
+    reduced_jacobian(sys, eq.omega, &y)
+}
+
+/// The Jacobian of a linear system at the state `y` (its equilibrium) at speed `omega`, without
+/// the rotor angle and the pad DOFs that nothing couples to.
+pub(crate) fn reduced_jacobian(sys: &mut System, omega: f64, y: &[f64]) -> DMatrix<f64> {
+    let inputs =
+        Inputs { speed: SpeedProfile::Constant(omega), static_load: [0.0; 2], external: [0.0; 2], harmonics: vec![] };
+    let n = sys.len();
+    let rates = vec![Default::default(); sys.all_pads()];
     let mut jac = DMatrix::zeros(n, n);
     let mut out = DMatrix::zeros(sys.outputs_len(), n);
-    sys.jacobian(&inputs, 0.0, &y, &rates, &mut jac, &mut out).expect("the linear models evaluate at any state");
+    sys.jacobian(&inputs, 0.0, y, &rates, &mut jac, &mut out).expect("the linear models evaluate at any state");
     // The rotor angle is a forcing phase, and an unloaded pad's tilt (pivot) is decoupled from
     // everything (its film carries nothing): neither is a mode.
     let keep: Vec<usize> = (0..n)
@@ -170,11 +177,9 @@ fn state_matrix(sys: &mut System, eq: &Equilibrium) -> DMatrix<f64> {
     DMatrix::from_fn(keep.len(), keep.len(), |a, b| jac[(keep[a], keep[b])])
 }
 
-/// Eigenvalues of rotor + bearing (synchronous or KC model) with cross-coupling `q` [N/m],
-/// oscillatory modes first in order of frequency, then real ones.
-pub fn modes(model: &BearingModel, eq: &Equilibrium, rotor: &dyn RotorSpec, kind: ModelKind, q: f64) -> Vec<Mode> {
-    let mut sys = linear_system(model, eq, with_q(rotor, q), kind);
-    let a = state_matrix(&mut sys, eq);
+/// The modes of a reduced Jacobian `a` of `sys` ([`reduced_jacobian`]), shapes at the rotor's
+/// stations.
+pub(crate) fn system_modes(sys: &System, a: &DMatrix<f64>) -> Vec<Mode> {
     // Indices of the rotor displacements after dropping the angle.
     let (jx, rx) = (sys.layout.journal - 1, sys.layout.rotor - 1);
     let stations = sys.rotor.stations();
@@ -182,7 +187,15 @@ pub fn modes(model: &BearingModel, eq: &Equilibrium, rotor: &dyn RotorSpec, kind
     let index = |i: usize| if i < 5 { jx + i - 1 } else { rx + i - 5 };
     let disk = stations.iter().find(|s| s.name == StationName::Disk).map(|s| [index(s.xy[0]), index(s.xy[1])]);
     let at: Vec<(StationName, [usize; 2])> = stations.iter().map(|s| (s.name, s.xy.map(index))).collect();
-    modes_of(&a, &at, [jx, jx + 1], disk)
+    modes_of(a, &at, [jx, jx + 1], disk)
+}
+
+/// Eigenvalues of rotor + bearing (synchronous or KC model) with cross-coupling `q` [N/m],
+/// oscillatory modes first in order of frequency, then real ones.
+pub fn modes(model: &BearingModel, eq: &Equilibrium, rotor: &dyn RotorSpec, kind: ModelKind, q: f64) -> Vec<Mode> {
+    let mut sys = linear_system(model, eq, with_q(rotor, q), kind);
+    let a = state_matrix(&mut sys, eq);
+    system_modes(&sys, &a)
 }
 
 /// The modes of the state matrix `a`, with the shapes at `stations` (their x, y rows in `a`),

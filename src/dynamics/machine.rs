@@ -10,13 +10,19 @@
 //! the first pass is exact.
 //!
 //! Modes: `M q̈ + (C + Ω G + C_b) q̇ + (K + K_b + K_Q) q = 0`, with every bearing's synchronous
-//! stiffness K_b and damping C_b (film force `−K_b q − C_b q̇` at its node) and Q at its node.
+//! stiffness K_b and damping C_b (film force `−K_b q − C_b q̇` at its node) and Q at its node;
+//! with the KC model (pad DOFs kept) the eigenvalues of the Jacobian of the time domain's linear
+//! system on all bearings at the equilibrium ([`machine_kc_modes`]), as on one bearing.
 
 use nalgebra::{DMatrix, DVector};
 
-use super::linear::{Mode, modes_of};
-use super::rotor::StationName;
-use super::rotor::matrices::MatrixRotor;
+use super::bearing::speed_table::SpeedTable;
+use super::bearing::{BearingDynamics, ModelKind, linearised::LinearBearing};
+use super::layout::{Massless, StateLayout};
+use super::linear::{Mode, modes_of, reduced_jacobian, system_modes};
+use super::rotor::matrices::{MatrixModel, MatrixRotor};
+use super::rotor::{RotorModel, StationName};
+use super::system::System;
 use crate::equilibrium::{Equilibrium, OperatingPoint, equilibrium};
 use crate::error::{InputError, SolveError};
 use crate::model::BearingModel;
@@ -179,6 +185,71 @@ pub fn machine_threshold(rotor: &MatrixRotor, models: &[BearingModel], eq: &Mach
         let a = state_matrix(rotor, &coefficients, eq.omega, q);
         a.complex_eigenvalues().iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
     };
+    bisect_threshold(growth)
+}
+
+/// The time domain's KC system of the rotor on its bearings (pad DOFs kept, every bearing's pad
+/// film matrices at its equilibrium in `eq`) with Q = `q` at the rotor's Q node, and its state at
+/// that equilibrium.
+fn kc_system(rotor: &MatrixRotor, models: &[BearingModel], eq: &MachineEquilibrium, q: f64) -> (System, Vec<f64>) {
+    assert_eq!(models.len(), rotor.bearing_nodes.len(), "one bearing model per bearing node");
+    let mut model = MatrixModel::on_bearings(rotor.clone());
+    model.set_cross_coupling(q);
+    let rotor_len = model.states().len();
+    let mut layout = StateLayout::new(&models[0].bearing, rotor_len, true, Massless::Condensed);
+    for (b, m) in model.other_bearings().iter().zip(&models[1..]) {
+        let journal = layout.rotor + b.block - 5;
+        layout.add_bearing(&m.bearing, journal, true);
+    }
+    let kc = |m: &BearingModel, e: &Equilibrium| -> Box<dyn BearingDynamics> {
+        let table = SpeedTable::new(BearingModel::new(m.bearing.clone()), e);
+        Box::new(LinearBearing::new(ModelKind::Kc, table))
+    };
+    let mut y = vec![0.0; layout.len()];
+    let e0 = &eq.bearings[0];
+    y[layout.journal] = e0.x;
+    y[layout.journal + 1] = e0.y;
+    let rest = model.states_at(&eq.displacement);
+    y[layout.rotor..layout.rotor + rotor_len].copy_from_slice(&rest);
+    for (view, e) in std::iter::once(&layout).chain(&layout.others).zip(&eq.bearings) {
+        for (s, p) in view.pads.iter().zip(&e.pads) {
+            if let Some(i) = s.tilt {
+                y[i] = p.tilt;
+            }
+            if let Some(i) = s.pivot {
+                y[i] = p.pivot;
+            }
+        }
+    }
+    let mut sys = System::new(layout, Box::new(model), kc(&models[0], e0), false, 0.0);
+    for (m, e) in models[1..].iter().zip(&eq.bearings[1..]) {
+        sys.add_bearing(kc(m, e), 0.0, String::new());
+    }
+    (sys, y)
+}
+
+/// The modes of the rotor on its bearings with the KC model (pad DOFs kept), from the Jacobian
+/// of the time domain's linear system at the equilibrium `eq`, as on one bearing
+/// ([`super::linear::modes`]); Q = `q` at the rotor's Q node.
+pub fn machine_kc_modes(rotor: &MatrixRotor, models: &[BearingModel], eq: &MachineEquilibrium, q: f64) -> Vec<Mode> {
+    let (mut sys, y) = kc_system(rotor, models, eq, q);
+    let a = reduced_jacobian(&mut sys, eq.omega, &y);
+    system_modes(&sys, &a)
+}
+
+/// [`machine_threshold`] with the KC model.
+pub fn machine_kc_threshold(rotor: &MatrixRotor, models: &[BearingModel], eq: &MachineEquilibrium) -> Option<f64> {
+    let growth = |q: f64| {
+        let (mut sys, y) = kc_system(rotor, models, eq, q);
+        let a = reduced_jacobian(&mut sys, eq.omega, &y);
+        a.complex_eigenvalues().iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
+    };
+    bisect_threshold(growth)
+}
+
+/// The Q at which `growth(Q)` (the largest real part of the eigenvalues) first reaches 0, by
+/// bracketing from 1e5 N/m and bisection to 1e-6 relative; `None` if stable up to 1e12 N/m.
+fn bisect_threshold(growth: impl Fn(f64) -> f64) -> Option<f64> {
     if growth(0.0) >= 0.0 {
         return Some(0.0);
     }

@@ -32,6 +32,7 @@ mod ode;
 pub mod record;
 mod restore;
 pub mod rotor;
+mod several;
 pub mod speed;
 mod stepping;
 pub(crate) mod system;
@@ -103,9 +104,22 @@ pub struct SimState {
     /// communication points (position and velocity continuous), not a chord with a kink at each.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub journal_acceleration: Option<[f64; 2]>,
+    /// The pads of every bearing after the first, per bearing in the order of the rotor's bearing
+    /// nodes (a rotor of matrices on several bearings; their journals are among `rotor`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub other_pads: Vec<Vec<PadState>>,
 }
 
 impl SimState {
+    /// Every bearing's pads, the first bearing's first.
+    pub fn all_pads(&self) -> impl Iterator<Item = &PadState> {
+        self.pads.iter().chain(self.other_pads.iter().flatten())
+    }
+
+    fn all_pads_mut(&mut self) -> impl Iterator<Item = &mut PadState> {
+        self.pads.iter_mut().chain(self.other_pads.iter_mut().flatten())
+    }
+
     /// Drop the integrator's memory (the inputs changed: the next step starts afresh from this
     /// state), keeping its step control's error norm.
     fn restart(&mut self) {
@@ -155,6 +169,22 @@ pub struct Outputs {
     /// them costs nothing and the pads' balance holds at every output time (nonlinear model;
     /// linear models: those of the equilibrium at the current speed).
     pub flow: crate::equilibrium::BearingFlow,
+    /// The same for every bearing after the first (a rotor of matrices on several bearings), in
+    /// the order of its bearing nodes; their journals' x, y, ẋ, ẏ are among `rotor`.
+    pub others: Vec<BearingOutputs>,
+}
+
+/// What one bearing after the first reports (see [`Outputs`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingOutputs {
+    /// Its node.
+    pub node: usize,
+    pub force: [f64; 2],
+    pub pads: Vec<PadState>,
+    pub pad_loads: Vec<f64>,
+    pub min_film: f64,
+    pub max_pressure: f64,
+    pub flow: crate::equilibrium::BearingFlow,
 }
 
 /// How far below the groove pressure the film of a pad flooded at equilibrium may fall in the
@@ -176,6 +206,8 @@ const _: fn() = || {
 /// A rotor on this bearing, integrated in time.
 pub struct Simulation {
     kind: ModelKind,
+    /// The models of the bearings after the first (several bearings).
+    other_kinds: Vec<ModelKind>,
     system: System,
     inputs: Inputs,
     settings: Settings,
@@ -323,19 +355,7 @@ impl Simulation {
         for (i, size) in (layout.journal..).zip(sizes) {
             scale[i] = rotor::error_scale(rtol, size, clearance, omega_max);
         }
-        let tilt = clearance / rpiv;
-        for s in &layout.pads {
-            for (slot, sc) in [
-                (s.tilt, tilt),
-                (s.tilt_rate, tilt * omega_max),
-                (s.pivot, clearance),
-                (s.pivot_rate, clearance * omega_max),
-            ] {
-                if let Some(i) = slot {
-                    scale[i] = rtol * sc;
-                }
-            }
-        }
+        pad_scales(&layout.pads, clearance, rpiv, omega_max, rtol, &mut scale);
         let pads: Vec<PadState> =
             eq.pads.iter().map(|p| PadState { tilt: p.tilt, pivot: p.pivot, ..Default::default() }).collect();
         let state = SimState {
@@ -349,38 +369,11 @@ impl Simulation {
             lookahead: None,
             carried: None,
             journal_acceleration: None,
+            other_pads: Vec::new(),
         };
-        let dynamics = match kind {
-            ModelKind::Nonlinear => {
-                let mut model = model;
-                // Pads flooded at equilibrium keep their full film for small motions, as the
-                // linear models' full-film matrices assume (see `FLOODED_MARGIN`).
-                for (film, p) in model.films.iter_mut().zip(&eq.pads) {
-                    if p.loads.flooded {
-                        film.set_flooded_margin(FLOODED_MARGIN);
-                    }
-                }
-                Box::new(bearing::nonlinear::NonlinearBearing::new(model)) as Box<dyn BearingDynamics>
-            }
-            ModelKind::Tabulated => {
-                // The films as the equilibrium left them (a thermal bearing's frozen viscosity).
-                let copy = BearingModel { bearing: model.bearing.clone(), films: model.films.clone() };
-                let speeds = bearing::speed_table::SpeedTable::new(copy, &eq);
-                // The table reaches a little below the film limit at which the run stops.
-                let limit = 0.9 * settings.min_film_fraction;
-                let b =
-                    bearing::tabulated::TabulatedBearing::new(model, speeds, omega0, limit, Default::default(), store)
-                        .map_err(|e| SimError::Stopped { time: 0.0, reason: format!("the film tables: {e}") })?;
-                Box::new(b)
-            }
-            _ => Box::new(bearing::linearised::LinearBearing::new(
-                kind,
-                bearing::speed_table::SpeedTable::new(model, &eq),
-            )),
-        };
+        let dynamics = bearing_dynamics(kind, model, &eq, omega0, &settings, store)?;
         let min_film = settings.min_film_fraction * clearance;
         let system = System::new(layout, rotor, dynamics, prescribed, min_film);
-        let stepper = integrator::stepper(settings.integrator, n, system.outputs_len() + STEP_END_OUTPUTS);
         let mut state = state;
         let rest = system.rotor.rest_states([eq.x, eq.y]);
         match system.rotor.saved_as() {
@@ -388,13 +381,35 @@ impl Simulation {
             SavedAs::Disk => assert!(rest.is_empty(), "a rotor saved as `disk` has four states or none"),
             SavedAs::Rotor => state.rotor = rest,
         }
-        let n_pads = state.pads.len();
+        Self::finish(kind, system, inputs, settings, eq, state, scale, limits)
+    }
+
+    /// The simulation of an assembled system from its initial state, its outputs evaluated.
+    #[allow(clippy::too_many_arguments)]
+    fn finish(
+        kind: ModelKind,
+        system: System,
+        inputs: Inputs,
+        settings: Settings,
+        equilibrium: Equilibrium,
+        state: SimState,
+        scale: Vec<f64>,
+        limits: InputLimits,
+    ) -> Result<Self, SimError> {
+        let n = system.len();
+        let stepper = integrator::stepper(
+            settings.integrator,
+            n,
+            system.outputs_len() + STEP_END_OUTPUTS * system.layout.bearings(),
+        );
+        let n_pads = system.all_pads();
         let mut sim = Simulation {
             kind,
+            other_kinds: Vec::new(),
             system,
             inputs,
             settings,
-            equilibrium: eq,
+            equilibrium,
             rates: vec![PadRates::default(); n_pads],
             state,
             y: vec![0.0; n],
@@ -529,7 +544,7 @@ impl Simulation {
     /// linearisation a co-simulation master couples with (for the linear models it is their
     /// constant matrix).
     pub fn force_jacobian(&mut self) -> Result<[[f64; 4]; 2], SolveError> {
-        self.system.bearing.reset_warm_starts();
+        self.system.reset_warm_starts();
         self.pack();
         let n = self.y.len();
         let y = self.y.clone();
@@ -548,7 +563,7 @@ impl Simulation {
 
     /// The system Jacobian ∂f/∂y at the current state, in the order of [`layout`](Self::layout).
     pub fn jacobian(&mut self) -> Result<DMatrix<f64>, SolveError> {
-        self.system.bearing.reset_warm_starts();
+        self.system.reset_warm_starts();
         self.pack();
         let n = self.y.len();
         let y = self.y.clone();
@@ -637,6 +652,45 @@ impl Simulation {
             min_film: self.last.bearing.min_film,
             max_pressure: self.last.bearing.max_pressure,
             flow: self.last.flow,
+            others: self
+                .last
+                .others
+                .iter()
+                .zip(&self.state.other_pads)
+                .zip(self.other_bearing_nodes())
+                .map(|((e, pads), node)| BearingOutputs {
+                    node,
+                    force: [e.bearing.fx, e.bearing.fy],
+                    pads: pads.clone(),
+                    pad_loads: e.radial.clone(),
+                    min_film: e.bearing.min_film,
+                    max_pressure: e.bearing.max_pressure,
+                    flow: e.flow,
+                })
+                .collect(),
+        }
+    }
+
+    /// The nodes of the bearings after the first (a rotor of matrices on several bearings).
+    pub fn other_bearing_nodes(&self) -> Vec<usize> {
+        let stations = self.system.rotor.stations();
+        self.system
+            .rotor
+            .other_bearings()
+            .iter()
+            .map(|b| match stations[b.station].name {
+                rotor::StationName::Node(n) => n,
+                _ => unreachable!("a rotor on several bearings is one of matrices"),
+            })
+            .collect()
+    }
+
+    /// The node of the first bearing, under a rotor of matrices (None for the rigid and the
+    /// Jeffcott rotor).
+    pub fn first_bearing_node(&self) -> Option<usize> {
+        match self.system.rotor.stations().first()?.name {
+            rotor::StationName::Node(n) => Some(n),
+            _ => None,
         }
     }
 
@@ -647,7 +701,7 @@ impl Simulation {
         self.y[ANGLE] = s.angle;
         self.y[l.journal..l.journal + 4].copy_from_slice(&s.journal);
         self.y[l.rotor..l.rotor + l.rotor_len].copy_from_slice(s.rotor_states());
-        for (slot, p) in l.pads.iter().zip(&s.pads) {
+        for (slot, p) in l.all_pads().zip(s.all_pads()) {
             for (o, v) in [
                 (slot.tilt, p.tilt),
                 (slot.tilt_rate, p.tilt_rate),
@@ -668,7 +722,7 @@ impl Simulation {
         s.angle = y[ANGLE];
         s.journal.copy_from_slice(&y[l.journal..l.journal + 4]);
         s.rotor_states_mut().copy_from_slice(&y[l.rotor..l.rotor + l.rotor_len]);
-        for ((slot, p), r) in l.pads.iter().zip(s.pads.iter_mut()).zip(rates) {
+        for ((slot, p), r) in l.all_pads().zip(s.all_pads_mut()).zip(rates) {
             let get = |o: Option<usize>, fallback: f64| o.map_or(fallback, |i| y[i]);
             p.tilt = get(slot.tilt, p.tilt);
             p.tilt_rate = get(slot.tilt_rate, r.tilt_rate);
@@ -683,7 +737,7 @@ impl Simulation {
     /// restore). Algebraic rates follow their constraints at once (the journal or the inputs may
     /// just have moved): they are solved and kept.
     fn refresh_outputs(&mut self, update_rates: bool) -> Result<(), SolveError> {
-        self.system.bearing.reset_warm_starts();
+        self.system.reset_warm_starts();
         self.pack();
         let mut dy = vec![0.0; self.y.len()];
         let t = self.state.time;
@@ -699,20 +753,28 @@ impl Simulation {
         Ok(())
     }
 
+    /// True when every bearing's outputs come from the integrator's step ends (the nonlinear and
+    /// the tabulated models), not from an evaluation at the output time (the linear ones).
+    fn interpolates_outputs(&self) -> bool {
+        let film = |k: ModelKind| matches!(k, ModelKind::Nonlinear | ModelKind::Tabulated);
+        film(self.kind) && self.other_kinds.iter().all(|&k| film(k))
+    }
+
     /// The state and outputs at the current time from the Rosenbrock memory (the dense output of
     /// the step containing it); a linear model's outputs evaluated exactly there.
     fn load_memory(&mut self, memory: &StepMemory) -> Result<(), SolveError> {
         let time = self.state.time;
         let pads = self.state.pads.len();
         let mut y = vec![0.0; self.y.len()];
-        let mut out = vec![0.0; self.system.outputs_len() + STEP_END_OUTPUTS];
+        let mut out = vec![0.0; self.system.outputs_len() + STEP_END_OUTPUTS * self.system.layout.bearings()];
         integrator::rosenbrock::interpolate(memory, time, &mut y, &mut out);
         let omega = self.inputs.speed.at(time).0;
         let min_film = self.system.min_film_of(omega, &y);
+        let other_films = self.system.other_min_films(omega, &y);
         // Condensed massless rates: the derivative of their positions' dense output.
         let mut slope = vec![0.0; self.y.len()];
         integrator::rosenbrock::interpolate_slope(memory, time, &mut slope);
-        for (r, s) in self.rates.iter_mut().zip(&self.system.layout.pads) {
+        for (r, s) in self.rates.iter_mut().zip(self.system.layout.all_pads()) {
             if let (Some(i), None) = (s.tilt, s.tilt_rate) {
                 r.tilt_rate = slope[i];
             }
@@ -723,18 +785,23 @@ impl Simulation {
         let rates = self.rates.clone();
         self.unpack(&y, &rates);
         self.y = y;
-        if matches!(self.kind, ModelKind::Nonlinear | ModelKind::Tabulated) {
+        if self.interpolates_outputs() {
             let e = &out[2 + pads..];
             self.last.bearing = BearingOutput { fx: out[0], fy: out[1], min_film, max_pressure: e[0] };
             self.last.radial.clear();
             self.last.radial.extend_from_slice(&out[2..2 + pads]);
-            self.last.flow = crate::equilibrium::BearingFlow {
-                power_loss: e[1],
-                inlet: e[2],
-                side: e[3],
-                outlet: e[4],
-                squeeze: e[5],
-            };
+            self.last.flow = flow_of(e);
+            let step_ends = self.system.outputs_len();
+            self.last.others.resize(self.system.others.len(), Default::default());
+            for (k, (o, min_film)) in self.last.others.iter_mut().zip(other_films).enumerate() {
+                let at = self.system.output_offset(k + 1);
+                let n = self.system.layout.others[k].pads.len();
+                let e = &out[step_ends + (k + 1) * STEP_END_OUTPUTS..];
+                o.bearing = BearingOutput { fx: out[at], fy: out[at + 1], min_film, max_pressure: e[0] };
+                o.radial.clear();
+                o.radial.extend_from_slice(&out[at + 2..at + 2 + n]);
+                o.flow = flow_of(e);
+            }
             Ok(())
         } else {
             // A linear model evaluates in microseconds: its outputs and condensed rates exactly.
@@ -762,4 +829,62 @@ fn check_settings(s: &Settings) -> Result<(), InputError> {
         return Err(InputError::new("min_film_fraction", s.min_film_fraction, "(0, 1): a fraction of Cp"));
     }
     Ok(())
+}
+
+/// The integrator's absolute error scales of a bearing's pad states: tilts Cp / Rpiv, deflections
+/// Cp, their rates those times Ω_max, times the relative tolerance.
+fn pad_scales(pads: &[layout::PadSlots], clearance: f64, rpiv: f64, omega_max: f64, rtol: f64, scale: &mut [f64]) {
+    let tilt = clearance / rpiv;
+    for s in pads {
+        for (slot, sc) in [
+            (s.tilt, tilt),
+            (s.tilt_rate, tilt * omega_max),
+            (s.pivot, clearance),
+            (s.pivot_rate, clearance * omega_max),
+        ] {
+            if let Some(i) = slot {
+                scale[i] = rtol * sc;
+            }
+        }
+    }
+}
+
+/// The bearing model `kind` of `model` about its static equilibrium `eq` at the initial speed.
+fn bearing_dynamics(
+    kind: ModelKind,
+    model: BearingModel,
+    eq: &Equilibrium,
+    omega0: f64,
+    settings: &Settings,
+    store: Arc<dyn TableStore>,
+) -> Result<Box<dyn BearingDynamics>, SimError> {
+    Ok(match kind {
+        ModelKind::Nonlinear => {
+            let mut model = model;
+            // Pads flooded at equilibrium keep their full film for small motions, as the
+            // linear models' full-film matrices assume (see `FLOODED_MARGIN`).
+            for (film, p) in model.films.iter_mut().zip(&eq.pads) {
+                if p.loads.flooded {
+                    film.set_flooded_margin(FLOODED_MARGIN);
+                }
+            }
+            Box::new(bearing::nonlinear::NonlinearBearing::new(model)) as Box<dyn BearingDynamics>
+        }
+        ModelKind::Tabulated => {
+            // The films as the equilibrium left them (a thermal bearing's frozen viscosity).
+            let copy = BearingModel { bearing: model.bearing.clone(), films: model.films.clone() };
+            let speeds = bearing::speed_table::SpeedTable::new(copy, eq);
+            // The table reaches a little below the film limit at which the run stops.
+            let limit = 0.9 * settings.min_film_fraction;
+            let b = bearing::tabulated::TabulatedBearing::new(model, speeds, omega0, limit, Default::default(), store)
+                .map_err(|e| SimError::Stopped { time: 0.0, reason: format!("the film tables: {e}") })?;
+            Box::new(b) as Box<dyn BearingDynamics>
+        }
+        _ => Box::new(bearing::linearised::LinearBearing::new(kind, bearing::speed_table::SpeedTable::new(model, eq))),
+    })
+}
+
+/// The flows and power among the step-end outputs `e` (after the peak pressure).
+fn flow_of(e: &[f64]) -> crate::equilibrium::BearingFlow {
+    crate::equilibrium::BearingFlow { power_loss: e[1], inlet: e[2], side: e[3], outlet: e[4], squeeze: e[5] }
 }

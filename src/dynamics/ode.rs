@@ -9,8 +9,9 @@ use super::{Inputs, PadRates};
 use crate::error::SolveError;
 
 /// The system, the inputs and the rate warm starts, as an [`Ode`] for the integrators. The
-/// outputs are (Fx, Fy, Fr₁…Frₙ) with Jacobian rows, then the [`STEP_END_OUTPUTS`] (max
-/// pressure, power loss, inlet, side, outlet and squeeze flow) evaluated at step ends only.
+/// outputs are (Fx, Fy, Fr₁…Frₙ) with Jacobian rows (per bearing, the first's first), then the
+/// [`STEP_END_OUTPUTS`] (max pressure, power loss, inlet, side, outlet and squeeze flow; per
+/// bearing) evaluated at step ends only.
 pub(super) struct SystemOde<'a> {
     pub(super) system: &'a mut System,
     pub(super) inputs: &'a Inputs,
@@ -51,7 +52,7 @@ impl Ode for SystemOde<'_> {
         self.system.len()
     }
     fn outputs_len(&self) -> usize {
-        self.system.outputs_len() + STEP_END_OUTPUTS
+        self.system.outputs_len() + STEP_END_OUTPUTS * self.system.layout.bearings()
     }
     fn sloped_outputs(&self) -> usize {
         self.system.outputs_len()
@@ -66,6 +67,12 @@ impl Ode for SystemOde<'_> {
         out[0] = self.eval.bearing.fx;
         out[1] = self.eval.bearing.fy;
         out[2..2 + self.eval.radial.len()].copy_from_slice(&self.eval.radial);
+        for (k, e) in self.eval.others.iter().enumerate() {
+            let at = self.system.output_offset(k + 1);
+            out[at] = e.bearing.fx;
+            out[at + 1] = e.bearing.fy;
+            out[at + 2..at + 2 + e.radial.len()].copy_from_slice(&e.radial);
+        }
         Ok(())
     }
     fn step_end(&mut self, out: &mut [f64]) {
@@ -74,6 +81,13 @@ impl Ode for SystemOde<'_> {
         self.eval.flow = flow;
         let k = self.system.outputs_len();
         out[k..k + STEP_END_OUTPUTS].copy_from_slice(&step_end_values(self.eval.bearing.max_pressure, &flow));
+        // The bearings after the first, each its six after the first's.
+        let flows = self.system.other_last_flows(self.omega).unwrap_or_default();
+        for (b, (e, flow)) in self.eval.others.iter_mut().zip(flows).enumerate() {
+            e.flow = flow;
+            let at = k + (b + 1) * STEP_END_OUTPUTS;
+            out[at..at + STEP_END_OUTPUTS].copy_from_slice(&step_end_values(e.bearing.max_pressure, &flow));
+        }
     }
     fn jacobian(
         &mut self,
@@ -88,7 +102,7 @@ impl Ode for SystemOde<'_> {
             let mut dy = vec![0.0; y.len()];
             self.system.rhs(self.inputs, t, y, &mut dy, self.warm, &mut self.eval)?;
         }
-        self.eval.rates.resize(self.system.layout.pads.len(), PadRates::default());
+        self.eval.rates.resize(self.system.all_pads(), PadRates::default());
         let rows = self.system.outputs_len();
         let mut o = DMatrix::zeros(rows, y.len());
         self.system.jacobian(self.inputs, t, y, &self.eval.rates, jac, &mut o)?;
@@ -104,6 +118,6 @@ impl Ode for SystemOde<'_> {
     }
     fn margin(&mut self, t: f64, y: &[f64]) -> f64 {
         let omega = self.inputs.speed.at(t).0;
-        self.system.min_film_of(omega, y) - self.system.min_film
+        self.system.film_margin(omega, y)
     }
 }

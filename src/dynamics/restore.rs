@@ -20,7 +20,9 @@ impl Simulation {
             SavedAs::Disk => state.disk.map_or(0, |d| d.len()) == own && state.rotor.is_empty(),
             SavedAs::Rotor => state.disk.is_none() && state.rotor.len() == own,
         };
-        if state.pads.len() != self.state.pads.len() || !shape {
+        let other_pads = state.other_pads.len() == self.state.other_pads.len()
+            && state.other_pads.iter().zip(&self.state.other_pads).all(|(a, b)| a.len() == b.len());
+        if state.pads.len() != self.state.pads.len() || !shape || !other_pads {
             return Err(InputError::new("state", "shape", "a state of a simulation of the same bearing and rotor"));
         }
         check_state_values(&state)?;
@@ -29,7 +31,7 @@ impl Simulation {
             if m.end.y.len() != self.y.len() || !self.stepper.keeps_memory() {
                 return Err(InputError::new("state", "integrator memory", "a state of the same model and integrator"));
             }
-            m.check(self.y.len(), self.system.outputs_len() + STEP_END_OUTPUTS)
+            m.check(self.y.len(), self.system.outputs_len() + STEP_END_OUTPUTS * self.system.layout.bearings())
                 .map_err(|e| InputError::new("state.lookahead", e, "the memory of an accepted step"))?;
             if !(m.start.t <= state.time && state.time <= m.end.t) {
                 return Err(InputError::new(
@@ -40,9 +42,10 @@ impl Simulation {
             }
         }
         if let Some(c) = &state.carried {
-            c.check(self.y.len(), self.system.outputs_len() + STEP_END_OUTPUTS).map_err(|e| {
-                InputError::new("state.carried", e, "what a restart carries over from an accepted step")
-            })?;
+            c.check(self.y.len(), self.system.outputs_len() + STEP_END_OUTPUTS * self.system.layout.bearings())
+                .map_err(|e| {
+                    InputError::new("state.carried", e, "what a restart carries over from an accepted step")
+                })?;
         }
         // What a refusal puts back exactly (outputs included: no re-evaluation).
         let kept = (self.rates.clone(), self.last.clone(), self.y.clone());
@@ -59,7 +62,7 @@ impl Simulation {
             // The state must be the memory's dense output at its time (as `step` leaves it):
             // a state edited apart from its memory would continue from the memory, not from it.
             let mut y = vec![0.0; self.y.len()];
-            let mut out = vec![0.0; self.system.outputs_len() + STEP_END_OUTPUTS];
+            let mut out = vec![0.0; self.system.outputs_len() + STEP_END_OUTPUTS * self.system.layout.bearings()];
             integrator::rosenbrock::interpolate(&memory, self.state.time, &mut y, &mut out);
             self.pack();
             let algebraic = self.system.algebraic();
@@ -82,7 +85,7 @@ impl Simulation {
             return refuse(self, e);
         }
         self.rates =
-            self.state.pads.iter().map(|p| PadRates { tilt_rate: p.tilt_rate, pivot_rate: p.pivot_rate }).collect();
+            self.state.all_pads().map(|p| PadRates { tilt_rate: p.tilt_rate, pivot_rate: p.pivot_rate }).collect();
         let restored = match self.state.lookahead.clone() {
             // The condensed rates are the memory's (the slope of its dense output).
             Some(memory) => self.load_memory(&memory),
@@ -111,12 +114,18 @@ impl Simulation {
             };
             return format!("state.{field}[{}]", i - l.rotor);
         }
-        for (k, s) in l.pads.iter().enumerate() {
-            for (slot, name) in
-                [(s.tilt, "tilt"), (s.tilt_rate, "tilt_rate"), (s.pivot, "pivot"), (s.pivot_rate, "pivot_rate")]
-            {
-                if slot == Some(i) {
-                    return format!("state.pads[{k}].{name}");
+        let views = std::iter::once(l).chain(&l.others);
+        for (b, view) in views.enumerate() {
+            for (k, s) in view.pads.iter().enumerate() {
+                for (slot, name) in
+                    [(s.tilt, "tilt"), (s.tilt_rate, "tilt_rate"), (s.pivot, "pivot"), (s.pivot_rate, "pivot_rate")]
+                {
+                    if slot == Some(i) {
+                        return match b {
+                            0 => format!("state.pads[{k}].{name}"),
+                            b => format!("state.other_pads[{}][{k}].{name}", b - 1),
+                        };
+                    }
                 }
             }
         }
@@ -130,9 +139,31 @@ impl Simulation {
     /// −1 m was). A flexible pivot's deflection must not need a pivot force beyond what any film
     /// carries (the force limit of the inputs).
     fn check_constant_fields(&self, s: &SimState) -> Result<(), InputError> {
-        let geometry = self.system.bearing.geometry();
+        let l = &self.system.layout;
+        let geometries = std::iter::once(self.system.bearing.geometry())
+            .chain(self.system.others.iter().map(|o| o.bearing.geometry()));
+        let given = std::iter::once(&s.pads).chain(&s.other_pads);
+        let own = std::iter::once(&self.state.pads).chain(&self.state.other_pads);
+        let views = std::iter::once(l).chain(&l.others);
+        for (b, (((view, geometry), given), own)) in views.zip(geometries).zip(given).zip(own).enumerate() {
+            let field = if b == 0 { "state.pads".to_string() } else { format!("state.other_pads[{}]", b - 1) };
+            self.check_bearing_constants(&field, &view.pads, geometry, given, own)?;
+        }
+        Ok(())
+    }
+
+    /// [`check_constant_fields`](Self::check_constant_fields) for one bearing's pads, named
+    /// `field[k]`.
+    fn check_bearing_constants(
+        &self,
+        field: &str,
+        slots: &[layout::PadSlots],
+        geometry: &Bearing,
+        given_pads: &[PadState],
+        own_pads: &[PadState],
+    ) -> Result<(), InputError> {
         let max_force = self.limits.max_force;
-        let pads = self.system.layout.pads.iter().zip(&s.pads).zip(&self.state.pads).zip(&geometry.pads);
+        let pads = slots.iter().zip(given_pads).zip(own_pads).zip(&geometry.pads);
         for (k, (((slot, given), own), pad)) in pads.enumerate() {
             // A condensed massless rate has no slot of its own but follows its position's.
             let fields = [
@@ -150,13 +181,13 @@ impl Simulation {
                     "tilt" | "tilt_rate" if pad.fixed => "the pad is fixed",
                     _ => "this model has no such state: the value it keeps",
                 };
-                return Err(InputError::new(format!("state.pads[{k}].{name}"), value, format!("{fixed} ({why})")));
+                return Err(InputError::new(format!("{field}[{k}].{name}"), value, format!("{fixed} ({why})")));
             }
             if let (Some(law), Some(_)) = (pad.pivot, slot.pivot) {
                 let force = law.force(given.pivot).0;
                 if !(force.abs() <= max_force) {
                     return Err(InputError::new(
-                        format!("state.pads[{k}].pivot"),
+                        format!("{field}[{k}].pivot"),
                         format!("{} m (a pivot force of {force:.4e} N)", given.pivot),
                         format!(
                             "a deflection whose pivot force is at most {max_force:.4e} N (50 MPa on L·D: no film carries more)"
@@ -176,6 +207,15 @@ impl Simulation {
         let omega = self.inputs.speed.at(self.state.time).0;
         let y = self.y.clone();
         let min_film = self.system.min_film_of(omega, &y);
+        let others = self.system.other_min_films(omega, &y);
+        if let Some(k) = others.iter().position(|f| !(*f > 0.0)) {
+            let name = &self.system.others[k].name;
+            return Err(InputError::new(
+                "state.rotor, state.other_pads",
+                format!("a state at which the film of {name} is closed (minimum thickness {:.4e} m)", others[k]),
+                "a journal inside the clearance the pads leave it at every bearing",
+            ));
+        }
         if min_film > 0.0 {
             return Ok(());
         }
@@ -212,8 +252,9 @@ impl Simulation {
     fn check_memory(&mut self, m: &StepMemory) -> Result<(), InputError> {
         let n = self.y.len();
         let sloped = self.system.outputs_len();
-        let nout = sloped + STEP_END_OUTPUTS;
-        let pads = self.state.pads.len();
+        let bearings = self.system.layout.bearings();
+        let nout = sloped + STEP_END_OUTPUTS * bearings;
+        let pads = self.system.all_pads();
         let b = self.system.bearing.geometry();
         let (radius, length, cp) = (b.radius, b.length, b.clearance);
         let (max_force, w) = (self.limits.max_force, self.limits.max_speed);
@@ -222,39 +263,61 @@ impl Simulation {
         // bearing (forces 50 MPa on L·D, pressure 50 MPa, power that force at the journal's
         // surface speed limit, flows the clearance swept at that speed).
         let floor = |i: usize| -> f64 {
-            1e-9 * match i.checked_sub(sloped) {
+            1e-9 * match i.checked_sub(sloped).map(|e| e % STEP_END_OUTPUTS) {
                 None => max_force,
                 Some(0) => MAX_SPECIFIC_LOAD,
                 Some(1) => max_force * radius * w,
                 Some(_) => radius * w * cp * length,
             }
         };
+        // Each bearing's outputs in turn (one bearing: its own, unnamed).
+        let offsets: Vec<usize> = (0..bearings).map(|b| self.system.output_offset(b)).collect();
+        let names: Vec<String> = self.system.others.iter().map(|o| format!(" of {}", o.name)).collect();
         let what = |i: usize| -> String {
-            match i {
-                0 => "film force x".into(),
-                1 => "film force y".into(),
-                i if i < sloped => format!("radial load of pad {}", i - 1),
-                i => ["peak pressure", "power loss", "inlet flow", "side flow", "outlet flow", "squeeze flow"]
-                    [i - sloped]
-                    .into(),
-            }
+            let (b, local) = match i.checked_sub(sloped) {
+                None => {
+                    let b = offsets.iter().rposition(|&o| o <= i).expect("offset 0");
+                    (b, i - offsets[b])
+                }
+                Some(e) => (e / STEP_END_OUTPUTS, e % STEP_END_OUTPUTS),
+            };
+            let of = if b == 0 { "" } else { names[b - 1].as_str() };
+            let name = match (i < sloped, local) {
+                (true, 0) => "film force x".into(),
+                (true, 1) => "film force y".into(),
+                (true, l) => format!("radial load of pad {}", l - 1),
+                (false, l) => {
+                    ["peak pressure", "power loss", "inlet flow", "side flow", "outlet flow", "squeeze flow"][l].into()
+                }
+            };
+            format!("{name}{of}")
         };
         let algebraic = self.system.algebraic().to_vec();
         let warm = vec![PadRates::default(); pads];
         for (end, e) in [("start", &m.start), ("end", &m.end)] {
-            self.system.bearing.reset_warm_starts();
+            self.system.reset_warm_starts();
             let mut dy = vec![0.0; n];
             let mut eval = Evaluation::default();
             let evaluated = self.system.rhs(&self.inputs, e.t, &e.y, &mut dy, &warm, &mut eval).and_then(|()| {
-                let flow = self.system.last_flows(self.inputs.speed.at(e.t).0)?;
-                Ok(step_end_values(eval.bearing.max_pressure, &flow))
+                let omega = self.inputs.speed.at(e.t).0;
+                let flow = self.system.last_flows(omega)?;
+                let mut values = step_end_values(eval.bearing.max_pressure, &flow).to_vec();
+                for (o, flow) in eval.others.iter().zip(self.system.other_last_flows(omega)?) {
+                    values.extend(step_end_values(o.bearing.max_pressure, &flow));
+                }
+                Ok(values)
             });
             let step_end = evaluated.map_err(|err| {
                 InputError::new(format!("state.lookahead.{end}.y"), "a state", format!("one the film carries ({err})"))
             })?;
+            let others = eval
+                .others
+                .iter()
+                .flat_map(|o| [o.bearing.fx, o.bearing.fy].into_iter().chain(o.radial.iter().copied()));
             let fresh: Vec<f64> = [eval.bearing.fx, eval.bearing.fy]
                 .into_iter()
                 .chain(eval.radial.iter().copied())
+                .chain(others)
                 .chain(step_end)
                 .collect();
             for (i, (&stored, &model)) in e.outputs.iter().zip(&fresh).enumerate() {
@@ -335,10 +398,10 @@ impl Simulation {
     /// power loss and a film force of 28 kN against 10.7 kN.
     fn solve_stored_rates(&mut self) -> Result<(), SolveError> {
         let layout = &self.system.layout;
-        if !layout.pads.iter().any(|s| s.massless_tilt(true) || (s.pivot.is_some() && s.pivot_rate.is_none())) {
+        if !layout.all_pads().any(|s| s.massless_tilt(true) || (s.pivot.is_some() && s.pivot_rate.is_none())) {
             return Ok(());
         }
-        self.system.bearing.reset_warm_starts();
+        self.system.reset_warm_starts();
         self.pack();
         let t = self.state.time;
         let mut y = self.y.clone();
@@ -348,7 +411,7 @@ impl Simulation {
         let zero = vec![PadRates::default(); self.rates.len()];
         self.system.rhs(&self.inputs, t, &y, &mut dy, &zero, &mut eval)?;
         let (rtol, w) = (self.settings.tolerances.rtol, self.limits.max_speed);
-        for (k, s) in self.system.layout.pads.iter().enumerate() {
+        for (k, s) in self.system.layout.all_pads().enumerate() {
             let (stored, solved) = (&mut self.rates[k], eval.rates[k]);
             for (position, rate, given, value) in [
                 (s.tilt, s.tilt_rate, &mut stored.tilt_rate, solved.tilt_rate),
@@ -376,9 +439,21 @@ fn check_state_values(s: &SimState) -> Result<(), InputError> {
         [("tilt", p.tilt), ("tilt_rate", p.tilt_rate), ("pivot", p.pivot), ("pivot_rate", p.pivot_rate)]
             .map(|(n, v)| (format!("pads[{k}].{n}"), v))
     });
+    let other_pads = s.other_pads.iter().enumerate().flat_map(|(b, pads)| {
+        pads.iter().enumerate().flat_map(move |(k, p)| {
+            [("tilt", p.tilt), ("tilt_rate", p.tilt_rate), ("pivot", p.pivot), ("pivot_rate", p.pivot_rate)]
+                .map(|(n, v)| (format!("other_pads[{b}][{k}].{n}"), v))
+        })
+    });
     let next = std::iter::once(("next_step".to_string(), s.next_step));
-    if let Some((name, v)) =
-        named.chain(journal).chain(disk).chain(own).chain(pads).chain(next).find(|(_, v)| !v.is_finite())
+    if let Some((name, v)) = named
+        .chain(journal)
+        .chain(disk)
+        .chain(own)
+        .chain(pads)
+        .chain(other_pads)
+        .chain(next)
+        .find(|(_, v)| !v.is_finite())
     {
         return Err(InputError::new(format!("state.{name}"), v, "a finite number"));
     }

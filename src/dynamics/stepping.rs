@@ -16,7 +16,7 @@ impl Simulation {
         self.limits.check_speed(self.inputs.speed.max_until(t_end))?;
         // A step depends on the state only, never on what the film solvers saw before (so that a
         // restored state continues bit-identically).
-        self.system.bearing.reset_warm_starts();
+        self.system.reset_warm_starts();
         self.deadline = self.time_budget.map(|b| std::time::Instant::now() + b);
         let result = self.advance(t_end);
         match result {

@@ -1,10 +1,14 @@
-//! One assembly of the system: rotor, bearing model and pad DOFs on the named [`StateLayout`].
+//! One assembly of the system: rotor, bearing model and pad DOFs on the named [`StateLayout`];
+//! under a rotor of matrices on several bearings, one bearing model (of its own kind) per bearing
+//! node, the first at the journal and every other one at its station's x, y (the layout's
+//! [`others`](StateLayout::others)), its film force entering through the rotor's force gains at
+//! that station.
 //! From it come the right-hand side, its full Jacobian ∂f/∂y (from the pad film matrices), the
 //! linear modes matrix (the Jacobian of a linear model at its equilibrium) and the film force's
 //! linearisation that an FMU hands to its host.
 //!
-//! The outputs `o = (Fx, Fy, Fr₁ … Frₙ)` (film force on the journal, each pad's radial film load)
-//! have their Jacobian rows too, so that an integrator can interpolate them between steps with
+//! The outputs `o = (Fx, Fy, Fr₁ … Frₙ)` (film force on the journal, each pad's radial film load;
+//! the same for every further bearing after the first's) have their Jacobian rows too, so that an integrator can interpolate them between steps with
 //! their exact slopes `do/dt = (∂o/∂y) ẏ`.
 
 use nalgebra::DMatrix;
@@ -30,6 +34,27 @@ pub(crate) struct System {
     algebraic: Vec<bool>,
     /// The rotor's response to the journal force along x and y: (row in its index space, gain).
     force_gains: [Vec<(usize, f64)>; 2],
+    /// The bearings after the first (in the order of `layout.others`).
+    pub others: Vec<OtherBearing>,
+}
+
+/// A bearing after the first under a rotor on several bearings.
+pub(crate) struct OtherBearing {
+    pub bearing: Box<dyn BearingDynamics>,
+    /// The film thickness below which the solution has left the model's valid range [m].
+    pub min_film: f64,
+    /// The rotor's response to this bearing's film force along x and y (at its station).
+    force_gains: [Vec<(usize, f64)>; 2],
+    /// How errors name it: "the bearing at node 2".
+    pub name: String,
+}
+
+/// One further bearing's part of an evaluation.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct OtherEvaluation {
+    pub bearing: BearingOutput,
+    pub radial: Vec<f64>,
+    pub flow: crate::equilibrium::BearingFlow,
 }
 
 /// Everything one evaluation produces besides the state derivative.
@@ -38,10 +63,12 @@ pub struct Evaluation {
     pub bearing: BearingOutput,
     /// Each pad's radial film load [N].
     pub radial: Vec<f64>,
-    /// Condensed massless rates solved at this state.
+    /// Condensed massless rates solved at this state (every bearing's pads, the first's first).
     pub rates: Vec<PadRates>,
     /// Flows and power (filled where they are read: at step ends and for the outputs).
     pub flow: crate::equilibrium::BearingFlow,
+    /// The bearings after the first.
+    pub others: Vec<OtherEvaluation>,
 }
 
 impl System {
@@ -55,7 +82,54 @@ impl System {
         let algebraic = layout.algebraic();
         let gains = |axis| rotor.force_gains(axis).into_iter().map(|g| (g.row, 1.0 / g.inertia)).collect();
         let force_gains = [gains(0), gains(1)];
-        System { layout, rotor, bearing, prescribed, journal_acceleration: [0.0; 2], min_film, algebraic, force_gains }
+        System {
+            layout,
+            rotor,
+            bearing,
+            prescribed,
+            journal_acceleration: [0.0; 2],
+            min_film,
+            algebraic,
+            force_gains,
+            others: Vec::new(),
+        }
+    }
+
+    /// Add the bearing after the first that carries the rotor's `k`-th other bearing station
+    /// ([`RotorModel::other_bearings`]), its layout view already in `layout.others[k]`.
+    pub fn add_bearing(&mut self, bearing: Box<dyn BearingDynamics>, min_film: f64, name: String) {
+        let k = self.others.len();
+        let block = self.rotor.other_bearings()[k];
+        debug_assert_eq!(self.layout.others[k].journal, self.layout.rotor + block.block - 5);
+        let gains = |axis| {
+            self.rotor.station_force_gains(block.station, axis).into_iter().map(|g| (g.row, 1.0 / g.inertia)).collect()
+        };
+        let force_gains = [gains(0), gains(1)];
+        self.others.push(OtherBearing { bearing, min_film, force_gains, name });
+        self.algebraic = self.layout.algebraic();
+    }
+
+    /// Every bearing's pads.
+    pub fn all_pads(&self) -> usize {
+        self.layout.all_pads().count()
+    }
+
+    /// Make the next evaluation independent of earlier ones (every bearing's film warm starts).
+    pub fn reset_warm_starts(&mut self) {
+        self.bearing.reset_warm_starts();
+        for o in &mut self.others {
+            o.bearing.reset_warm_starts();
+        }
+    }
+
+    /// Where bearing `k`'s outputs (Fx, Fy, radial loads) start among the sloped outputs, and
+    /// its step-end outputs among those after them.
+    pub fn output_offset(&self, k: usize) -> usize {
+        if k == 0 {
+            0
+        } else {
+            2 + self.layout.pads.len() + self.layout.others[..k - 1].iter().map(|o| 2 + o.pads.len()).sum::<usize>()
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -67,14 +141,13 @@ impl System {
         &self.algebraic
     }
 
-    /// Number of outputs with Jacobian rows: Fx, Fy and one radial load per pad.
+    /// Number of outputs with Jacobian rows: Fx, Fy and one radial load per pad, per bearing.
     pub fn outputs_len(&self) -> usize {
-        2 + self.layout.pads.len()
+        self.output_offset(self.others.len() + 1)
     }
 
     fn journal(&self, y: &[f64]) -> Journal {
-        let j = self.layout.journal;
-        Journal { x: y[j], y: y[j + 1], vx: y[j + 2], vy: y[j + 3] }
+        journal_at(self.layout.journal, y)
     }
 
     /// The equations of motion: `dy` for the state `y` at time `t`. Condensed massless rates
@@ -93,8 +166,9 @@ impl System {
         }
         let (omega, omega_dot) = inputs.speed.at(t);
         let journal = self.journal(y);
-        out.rates.resize(self.layout.pads.len(), PadRates::default());
-        let b = self.bearing.evaluate(&self.layout, omega, &journal, y, dy, warm, &mut out.rates)?;
+        let pads = self.layout.pads.len();
+        out.rates.resize(self.all_pads(), PadRates::default());
+        let b = self.bearing.evaluate(&self.layout, omega, &journal, y, dy, &warm[..pads], &mut out.rates[..pads])?;
         if !(b.min_film > 0.0) {
             return Err(SolveError::FilmCollapse {
                 detail: format!("the film closed (minimum film thickness {:.3e} m)", b.min_film),
@@ -103,6 +177,22 @@ impl System {
         out.bearing = b;
         out.radial.clear();
         out.radial.extend_from_slice(self.bearing.radial_loads());
+        out.others.resize(self.others.len(), OtherEvaluation::default());
+        for (k, (o, view)) in self.others.iter_mut().zip(&self.layout.others).enumerate() {
+            let start = self.layout.pads.len() + self.layout.others[..k].iter().map(|v| v.pads.len()).sum::<usize>();
+            let range = start..start + view.pads.len();
+            let j = journal_at(view.journal, y);
+            let b = o.bearing.evaluate(view, omega, &j, y, dy, &warm[range.clone()], &mut out.rates[range])?;
+            if !(b.min_film > 0.0) {
+                return Err(SolveError::FilmCollapse {
+                    detail: format!("the film of {} closed (minimum film thickness {:.3e} m)", o.name, b.min_film),
+                });
+            }
+            let e = &mut out.others[k];
+            e.bearing = b;
+            e.radial.clear();
+            e.radial.extend_from_slice(o.bearing.radial_loads());
+        }
         dy[ANGLE] = omega;
         let (j, r) = (self.layout.journal, self.layout.rotor);
         if self.prescribed {
@@ -128,6 +218,15 @@ impl System {
             &mut head[j..j + 4],
             &mut tail[..rotor_len],
         );
+        // The further bearings' film forces at their stations, through the rotor's gains
+        // (its equations are linear in a station force).
+        for (o, e) in self.others.iter().zip(&out.others) {
+            for (a, f) in [e.bearing.fx, e.bearing.fy].into_iter().enumerate() {
+                for &(row, gain) in &o.force_gains[a] {
+                    dy[index_of(row, j, r)] += gain * f;
+                }
+            }
+        }
         Ok(())
     }
 
@@ -149,18 +248,10 @@ impl System {
         let j = self.layout.journal;
         let (rotor, prescribed) = (self.layout.rotor, self.prescribed);
         // Index space of the rotor's partials: 0 = φ, 1..5 = journal, 5.. = rotor states.
-        let map = move |i: usize| {
-            if i == 0 {
-                ANGLE
-            } else if i < 5 {
-                j + i - 1
-            } else {
-                rotor + i - 5
-            }
-        };
+        let map = move |i: usize| index_of(i, j, rotor);
         let gains = &self.force_gains;
         let pads = self.layout.pads.len();
-        self.bearing.jacobian(&self.layout, omega, &journal, y, rates, &mut |row, col, v| match row {
+        self.bearing.jacobian(&self.layout, omega, &journal, y, &rates[..pads], &mut |row, col, v| match row {
             Row::Force(a) => {
                 out[(a, col)] += v;
                 if !prescribed {
@@ -172,6 +263,24 @@ impl System {
             Row::Radial(k) => out[(2 + k.min(pads - 1), col)] += v,
             Row::State(r) => jac[(r, col)] += v,
         })?;
+        let mut start = pads;
+        for (k, (o, view)) in self.others.iter_mut().zip(&self.layout.others).enumerate() {
+            let n_pads = view.pads.len();
+            let first = 2 + pads + self.layout.others[..k].iter().map(|v| 2 + v.pads.len()).sum::<usize>();
+            let gains = &o.force_gains;
+            let j = journal_at(view.journal, y);
+            o.bearing.jacobian(view, omega, &j, y, &rates[start..start + n_pads], &mut |row, col, v| match row {
+                Row::Force(a) => {
+                    out[(first + a, col)] += v;
+                    for &(r, gain) in &gains[a] {
+                        jac[(map(r), col)] += gain * v;
+                    }
+                }
+                Row::Radial(p) => out[(first + 2 + p.min(n_pads - 1), col)] += v,
+                Row::State(r) => jac[(r, col)] += v,
+            })?;
+            start += n_pads;
+        }
         if self.prescribed {
             jac[(j, j + 2)] += 1.0;
             jac[(j + 1, j + 3)] += 1.0;
@@ -213,13 +322,37 @@ impl System {
         }
         let omega = inputs.speed.at(t).0;
         let journal = self.journal(y);
-        self.bearing.make_consistent(&self.layout, omega, &journal, y)
+        let mut solves = self.bearing.make_consistent(&self.layout, omega, &journal, y)?;
+        for (o, view) in self.others.iter_mut().zip(&self.layout.others) {
+            let j = journal_at(view.journal, y);
+            solves += o.bearing.make_consistent(view, omega, &j, y)?;
+        }
+        Ok(solves)
     }
 
-    /// The minimum film thickness over all pads at the state `y` [m], from the geometry alone.
+    /// The minimum film thickness over all pads of the first bearing at the state `y` [m], from
+    /// the geometry alone.
     pub fn min_film_of(&mut self, omega: f64, y: &[f64]) -> f64 {
         let journal = self.journal(y);
         self.bearing.min_film(&self.layout, omega, &journal, y)
+    }
+
+    /// The same for every bearing after the first.
+    pub fn other_min_films(&mut self, omega: f64, y: &[f64]) -> Vec<f64> {
+        let views = &self.layout.others;
+        self.others
+            .iter_mut()
+            .zip(views)
+            .map(|(o, v)| o.bearing.min_film(v, omega, &journal_at(v.journal, y), y))
+            .collect()
+    }
+
+    /// How far every bearing's film is from the limit at which a run stops [m]: the smallest of
+    /// each bearing's minimum film less its limit (the film-collapse event watches all of them).
+    pub fn film_margin(&mut self, omega: f64, y: &[f64]) -> f64 {
+        let first = self.min_film_of(omega, y) - self.min_film;
+        let limits: Vec<f64> = self.others.iter().map(|o| o.min_film).collect();
+        self.other_min_films(omega, y).iter().zip(limits).fold(first, |m, (f, limit)| m.min(f - limit))
     }
 
     /// Each pad's flows and power at the state `y` with the condensed rates `rates`.
@@ -237,6 +370,11 @@ impl System {
     /// solved (no film solve).
     pub fn last_flows(&mut self, omega: f64) -> Result<crate::equilibrium::BearingFlow, SolveError> {
         self.bearing.last_flows(omega)
+    }
+
+    /// The same for every bearing after the first.
+    pub fn other_last_flows(&mut self, omega: f64) -> Result<Vec<crate::equilibrium::BearingFlow>, SolveError> {
+        self.others.iter_mut().map(|o| o.bearing.last_flows(omega)).collect()
     }
 
     /// `∂(Fx, Fy)/∂(x, y, ẋ, ẏ)` from the outputs' rows with the pad states held and algebraic
@@ -269,5 +407,22 @@ impl System {
             }
         }
         result
+    }
+}
+
+/// A journal's x, y, ẋ, ẏ from the four states from `j` on.
+fn journal_at(j: usize, y: &[f64]) -> Journal {
+    Journal { x: y[j], y: y[j + 1], vx: y[j + 2], vy: y[j + 3] }
+}
+
+/// The state index of entry `i` of a rotor's index space (0 = φ, 1..5 = the journal from
+/// `journal` on, 5.. = the rotor's own states from `rotor` on).
+fn index_of(i: usize, journal: usize, rotor: usize) -> usize {
+    if i == 0 {
+        ANGLE
+    } else if i < 5 {
+        journal + i - 1
+    } else {
+        rotor + i - 5
     }
 }

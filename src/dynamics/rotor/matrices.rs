@@ -6,17 +6,20 @@
 //! along g, and forces given per node), F_u the unbalances (magnitude and phase at any node) and
 //! F_Q the cross-coupled stiffness Q at one node.
 //!
-//! In the time domain one tiltpad bearing carries the rotor at its bearing node (the other
-//! supports, if any, are in K and C): its x, y and their rates are the journal's states, every
-//! other DOF's displacement and rate are the model's own (`rotor` in the saved state). The static
-//! load on the bearing is the rotor's: with the journal at q_j the other DOFs rest at
-//! `q_o = K_oo⁻¹ (F_o − K_oj q_j)`, and the bearing carries `F_j − K_jj q_j − K_jo q_o`. Several
-//! bearings: [`crate::dynamics::machine`] (equilibrium and modes).
+//! In the time domain on one bearing ([`MatrixModel::new`]) a tiltpad bearing carries the rotor at
+//! its first bearing node (the other supports, if any, are in K and C): its x, y and their rates
+//! are the journal's states, every other DOF's displacement and rate are the model's own (`rotor`
+//! in the saved state). The static load on the bearing is the rotor's: with the journal at q_j the
+//! other DOFs rest at `q_o = K_oo⁻¹ (F_o − K_oj q_j)`, and the bearing carries `F_j − K_jj q_j −
+//! K_jo q_o`. On several bearings ([`MatrixModel::on_bearings`]) every bearing node after the
+//! first keeps its x, y, ẋ, ẏ as four consecutive own states (its bearing's journal); the
+//! statics and modes are [`crate::dynamics::machine`]'s, the time domain
+//! `Simulation::machine`.
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use super::{ForceGain, RotorModel, RotorSpec, RotorState, SavedAs, StateSize, Station, StationName};
+use super::{BearingBlock, ForceGain, RotorModel, RotorSpec, RotorState, SavedAs, StateSize, Station, StationName};
 use super::{unbalance_force, unbalance_slope};
 use crate::error::InputError;
 
@@ -225,15 +228,22 @@ impl RotorSpec for MatrixRotor {
     }
 }
 
-/// The time-domain model of a [`MatrixRotor`] on the bearing at its first bearing node.
+/// The time-domain model of a [`MatrixRotor`] on the bearing at its first bearing node
+/// ([`new`](Self::new)), or on the bearings at all of them ([`on_bearings`](Self::on_bearings)).
+/// Its own states are, in order: the x, y, ẋ, ẏ of every bearing node after the first (on
+/// several bearings), then every other DOF's displacement, then their rates.
 #[derive(Debug, Clone)]
 pub struct MatrixModel {
     rotor: MatrixRotor,
     /// The index space of every DOF's displacement and of its rate.
     position: Vec<usize>,
     rate: Vec<usize>,
-    /// The DOFs in the order of the model's own states (all but the journal's x, y).
+    /// The DOFs other than the journal's x, y (those the one-bearing statics solve for).
     others: Vec<usize>,
+    /// The model's own states in order: (DOF, true for its rate).
+    own: Vec<(usize, bool)>,
+    /// How many of the bearing nodes carry the rotor (1, or all on several bearings).
+    supports: usize,
     inv_mass: DMatrix<f64>,
     /// M⁻¹ K, M⁻¹ C, M⁻¹ G and M⁻¹ F_s.
     mk: DMatrix<f64>,
@@ -245,18 +255,44 @@ pub struct MatrixModel {
 }
 
 impl MatrixModel {
+    /// The rotor on the bearing at its first bearing node (any other support is in K and C).
     pub fn new(rotor: MatrixRotor) -> Self {
+        Self::with_supports(rotor, 1)
+    }
+
+    /// The rotor on a bearing at every one of its bearing nodes.
+    pub fn on_bearings(rotor: MatrixRotor) -> Self {
+        let supports = rotor.bearing_nodes.len();
+        Self::with_supports(rotor, supports)
+    }
+
+    fn with_supports(rotor: MatrixRotor, supports: usize) -> Self {
         let n = rotor.len();
         let journal = rotor.xy(rotor.bearing_nodes[0]);
         let others: Vec<usize> = (0..n).filter(|d| !journal.contains(d)).collect();
+        // The other bearing nodes' x, y, ẋ, ẏ first (a bearing's journal block), then the
+        // remaining DOFs' displacements and rates (on one bearing: `others`, as always).
+        let mut own = Vec::with_capacity(2 * others.len());
+        let mut held = journal.to_vec();
+        for &node in &rotor.bearing_nodes[1..supports] {
+            let xy = rotor.xy(node);
+            own.extend([(xy[0], false), (xy[1], false), (xy[0], true), (xy[1], true)]);
+            held.extend(xy);
+        }
+        let free: Vec<usize> = (0..n).filter(|d| !held.contains(d)).collect();
+        own.extend(free.iter().map(|&d| (d, false)));
+        own.extend(free.iter().map(|&d| (d, true)));
         let (mut position, mut rate) = (vec![0; n], vec![0; n]);
         position[journal[0]] = 1;
         position[journal[1]] = 2;
         rate[journal[0]] = 3;
         rate[journal[1]] = 4;
-        for (k, &d) in others.iter().enumerate() {
-            position[d] = 5 + k;
-            rate[d] = 5 + others.len() + k;
+        for (k, &(d, is_rate)) in own.iter().enumerate() {
+            if is_rate {
+                rate[d] = 5 + k;
+            } else {
+                position[d] = 5 + k;
+            }
         }
         let inv_mass = rotor.mass.clone().lu().try_inverse().expect("validated: an invertible mass matrix");
         let mk = &inv_mass * &rotor.stiffness;
@@ -264,20 +300,29 @@ impl MatrixModel {
         let mg = &inv_mass * &rotor.gyroscopic;
         let mf = &inv_mass * &rotor.static_force;
         let q = rotor.cross_coupling;
-        MatrixModel { rotor, position, rate, others, inv_mass, mk, mc, mg, mf, journal, q }
+        MatrixModel { rotor, position, rate, others, own, supports, inv_mass, mk, mc, mg, mf, journal, q }
+    }
+
+    /// The model's own states with every DOF at rest at `displacement` (the whole rotor's
+    /// statics on its bearings, [`crate::dynamics::machine`]).
+    pub fn states_at(&self, displacement: &DVector<f64>) -> Vec<f64> {
+        self.own.iter().map(|&(d, is_rate)| if is_rate { 0.0 } else { displacement[d] }).collect()
     }
 
     /// The full displacement and velocity vectors from the journal's and the model's states.
     fn full(&self, j: &[f64], r: &[f64]) -> (DVector<f64>, DVector<f64>) {
         let n = self.rotor.len();
-        let (no, mut q, mut v) = (self.others.len(), DVector::zeros(n), DVector::zeros(n));
+        let (mut q, mut v) = (DVector::zeros(n), DVector::zeros(n));
         for a in 0..2 {
             q[self.journal[a]] = j[a];
             v[self.journal[a]] = j[2 + a];
         }
-        for (k, &d) in self.others.iter().enumerate() {
-            q[d] = r[k];
-            v[d] = r[no + k];
+        for (k, &(d, is_rate)) in self.own.iter().enumerate() {
+            if is_rate {
+                v[d] = r[k];
+            } else {
+                q[d] = r[k];
+            }
         }
         (q, v)
     }
@@ -329,9 +374,8 @@ impl RotorModel for MatrixModel {
             let dof = &self.rotor.dofs[d % per];
             format!("node{}_{}{dof}", d / per, if rate { "v" } else { "" })
         };
-        let positions = self.others.iter().map(|&d| RotorState { name: name(d, false), size: StateSize::Position });
-        let rates = self.others.iter().map(|&d| RotorState { name: name(d, true), size: StateSize::Velocity });
-        positions.chain(rates).collect()
+        let size = |is_rate| if is_rate { StateSize::Velocity } else { StateSize::Position };
+        self.own.iter().map(|&(d, is_rate)| RotorState { name: name(d, is_rate), size: size(is_rate) }).collect()
     }
 
     fn saved_as(&self) -> SavedAs {
@@ -348,9 +392,9 @@ impl RotorModel for MatrixModel {
     }
 
     fn rest_states(&self, journal: [f64; 2]) -> Vec<f64> {
-        let mut r = self.rest(journal).as_slice().to_vec();
-        r.resize(2 * self.others.len(), 0.0);
-        r
+        let rest = self.rest(journal);
+        let at = |d: usize| rest[self.others.iter().position(|&o| o == d).expect("not the journal's")];
+        self.own.iter().map(|&(d, is_rate)| if is_rate { 0.0 } else { at(d) }).collect()
     }
 
     fn journal_load(&self, journal: [f64; 2]) -> Option<[f64; 2]> {
@@ -377,14 +421,12 @@ impl RotorModel for MatrixModel {
         f[self.journal[1]] += force[1];
         self.forcing(&q, angle, speed, &mut f);
         let a = &self.mf + &self.inv_mass * f - &self.mk * &q - &self.mc * &v - (&self.mg * &v) * speed.0;
-        let no = self.others.len();
         dj[0] = j[2];
         dj[1] = j[3];
         dj[2] = a[self.journal[0]];
         dj[3] = a[self.journal[1]];
-        for (k, &d) in self.others.iter().enumerate() {
-            dr[k] = r[no + k];
-            dr[no + k] = a[d];
+        for (k, &(d, is_rate)) in self.own.iter().enumerate() {
+            dr[k] = if is_rate { a[d] } else { v[d] };
         }
     }
 
@@ -439,6 +481,17 @@ impl RotorModel for MatrixModel {
 
     fn set_cross_coupling(&mut self, q: f64) {
         self.q = q;
+    }
+
+    fn other_bearings(&self) -> Vec<BearingBlock> {
+        let stations = self.stations();
+        (1..self.supports)
+            .map(|k| {
+                let name = StationName::Node(self.rotor.bearing_nodes[k]);
+                let station = stations.iter().position(|s| s.name == name).expect("a bearing node is a station");
+                BearingBlock { station, block: 5 + 4 * (k - 1) }
+            })
+            .collect()
     }
 }
 

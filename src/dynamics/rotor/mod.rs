@@ -207,6 +207,15 @@ pub struct ForceGain {
     pub inertia: f64,
 }
 
+/// A bearing after the first under a rotor on several bearings: the station it carries (an
+/// index into [`RotorModel::stations`]) and where that station's x, y, ẋ, ẏ sit, four
+/// consecutive entries of the rotor's index space from `block` on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BearingBlock {
+    pub station: usize,
+    pub block: usize,
+}
+
 /// A rotor model. Its partial derivatives are written in the rotor's *index space*: 0 = the
 /// rotor angle φ, 1..5 = the journal's x, y, ẋ, ẏ, 5.. = the model's own states in the order of
 /// [`states`](Self::states).
@@ -261,6 +270,12 @@ pub trait RotorModel: Send + Sync + std::fmt::Debug {
 
     /// Set the destabilising cross-coupled stiffness Q [N/m] at the forcing station.
     fn set_cross_coupling(&mut self, q: f64);
+
+    /// The bearings after the first that carry the rotor, in order (none: the journal's bearing
+    /// alone, as for the rigid and the Jeffcott rotor).
+    fn other_bearings(&self) -> Vec<BearingBlock> {
+        Vec::new()
+    }
 }
 
 /// Unbalance force of `me` [kg m] at rotor angle φ, speed Ω and acceleration Ω̇:
