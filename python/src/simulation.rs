@@ -93,7 +93,8 @@ impl NativeSimulation {
     #[new]
     #[pyo3(signature = (bearing, model="nonlinear", speed_rpm=None, speed_profile=None, load=None, rotor=None,
                         mass=None, unbalance=None, cross_coupling=None, forces=Vec::new(), external=None,
-                        rtol=tiltpad::dynamics::DEFAULT_RTOL, integrator="ros34pw2", element=false, matrices=None))]
+                        rtol=tiltpad::dynamics::DEFAULT_RTOL, integrator="ros34pw2", element=false, matrices=None,
+                        others=Vec::new()))]
     fn new(
         py: Python<'_>,
         bearing: &NativeBearing,
@@ -111,6 +112,7 @@ impl NativeSimulation {
         integrator: &str,
         element: bool,
         matrices: Option<&str>,
+        others: Vec<PyRef<'_, NativeBearing>>,
     ) -> PyResult<Self> {
         let kind = convert::model_kind(model)?;
         let cfg = &bearing.cfg;
@@ -131,11 +133,14 @@ impl NativeSimulation {
         let b = bearing.bearing.clone();
         let mut warnings = Vec::new();
         let sim = if let Some(text) = matrices {
-            // A rotor of matrices on this bearing (at its bearing node); its statics load it.
+            // A rotor of matrices on this bearing (at its first bearing node) and `others` (at the
+            // next ones, in order); its statics load them.
             let rotor = convert::matrix_rotor(text)?;
             let inputs = Inputs { static_load: [0.0; 2], ..inputs };
+            let bearings: Vec<_> =
+                std::iter::once(b).chain(others.iter().map(|o| o.bearing.clone())).map(|b| (b, kind)).collect();
             compute(py, move || {
-                Simulation::new_with_store(b, rotor, kind, inputs, settings, table_store()).map_err(sim_error)
+                Simulation::machine(&rotor, bearings, inputs, settings, table_store()).map_err(sim_error)
             })?
         } else if element {
             compute(py, move || {

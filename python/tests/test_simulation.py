@@ -195,5 +195,41 @@ def test_a_rotor_of_matrices_made_to_be_the_jeffcott_rotor_simulates_as_it_does(
     assert np.max(np.abs(m["x"] - j["x"])) < 1e-12 * cp
     assert np.max(np.abs(m["node1_x"] - j["disk_x"])) < 1e-12 * cp
     with pytest.raises(tiltpad.InputError) as e:
-        tiltpad.simulate(duration=0.01, rotor=rotor, bearings={0: b, 1: b})
-    assert "bearings" in str(e.value)
+        tiltpad.simulate(duration=0.01, rotor=rotor, bearings={0: b, 1: "five-pad-jeffcott.json"})
+    assert "bearings[1]" in str(e.value)
+
+
+def test_a_symmetric_rotor_of_matrices_on_two_bearings_moves_as_the_jeffcott_rotor_at_both():
+    """``simulate(rotor=..., bearings={0: b, 2: b})``: journal, disk, journal (springs 1e7 N/m
+    either side, the two-bearing form of five-pad-jeffcott.json, examples/machine/) under gravity
+    sharing 10.67 kN to each bearing: both journals move as the Jeffcott rotor's on one bearing
+    (tests/several_bearings.rs in Rust)."""
+    b = tiltpad.Bearing.from_file(example("five-pad-jeffcott.json"))
+    k = 1e7
+    mass = np.diag([20.0, 20.0, 100.0, 100.0, 20.0, 20.0]).tolist()
+    stiffness = np.zeros((6, 6))
+    for p, q in [(0, 1), (1, 2)]:
+        for a in range(2):
+            i, j = 2 * p + a, 2 * q + a
+            stiffness[i, i] += k
+            stiffness[j, j] += k
+            stiffness[i, j] -= k
+            stiffness[j, i] -= k
+    rotor = {
+        "matrices": {"dofs": ["x", "y"], "mass": mass, "stiffness": stiffness.tolist()},
+        "gravity": [10670.0 / 70.0, 0.0],
+        "unbalance": [{"node": 1, "magnitude": 1e-3, "phase_deg": 0.0}],
+    }
+    m = tiltpad.simulate(duration=0.01, output_interval=1e-3, rotor=rotor, bearings={2: b, 0: b})
+    j = tiltpad.simulate(b, 0.01, output_interval=1e-3, unbalance=1e-3)
+    for c in ("node0_x", "node2_x", "node1_x", "b0_fx", "b2_fx", "b2_pad5_tilt"):
+        assert c in m.columns
+    cp = b.clearance
+    # The integrator's error in two assemblies: observed 3.4e-8 Cp (positions) and 0.12 N (the
+    # film force), 2e-7 Cp and 0.5 N allowed; the two bearings agree to rounding (2.2e-15 Cp,
+    # 1e-14 allowed).
+    for node in (0, 2):
+        for axis in ("x", "y"):
+            assert np.max(np.abs(m[f"node{node}_{axis}"] - j[axis])) < 2e-7 * cp
+    assert np.max(np.abs(m["b2_fx"] - j["fx"])) < 0.5
+    assert np.max(np.abs(m["node0_x"] - m["node2_x"])) < 1e-14 * cp

@@ -393,14 +393,14 @@ class Simulation:
     def __init__(self, bearing: Bearing, model: str = "nonlinear", speed_rpm=None, speed_profile=None, load=None,
                  rotor=None, mass=None, unbalance=None, cross_coupling=None, forces=(), external=None,
                  rtol: float = 1e-6, integrator: str = "ros34pw2", *, _element: bool = False,
-                 _matrices: str | None = None):
+                 _matrices: str | None = None, _others: Sequence[Bearing] = ()):
         if not isinstance(bearing, Bearing):
             raise TypeError("Simulation() takes a tiltpad.Bearing")
         self.bearing = bearing
         self._sim = _native.NativeSimulation(
             bearing._native, model, speed_rpm, _profile(speed_profile), load, _rotor_json(rotor), mass, unbalance,
             cross_coupling, _forces(forces), None if external is None else [float(v) for v in external],
-            rtol, integrator, _element, _matrices,
+            rtol, integrator, _element, _matrices, [o._native for o in _others],
         )
         #: Plausibility warnings of the bearing and the rotor (an unbalance in kg, ...), each
         #: also issued as a PlausibilityWarning (the rotor's here, the bearing's when it was made).
@@ -547,8 +547,11 @@ def simulate(bearing: Bearing | None = None, duration: float = 0.0, speed_rpm=No
     A rotor of matrices: ``rotor`` a dict ``{"matrices": {dofs, mass, stiffness, damping,
     gyroscopic}, "unbalance": [{"node", "magnitude", "phase_deg"}], "gravity": [gX, gY], "loads":
     [...], "cross_coupling": Q, "cross_coupling_node": n}`` (``tiltpad.ross.rotor`` exports the
-    first three) and ``bearings={node: Bearing}``, one bearing (the rotor's statics load it; no
-    ``bearing``, ``load``, ``mass``, ``unbalance`` or ``cross_coupling`` arguments).
+    first three) and ``bearings={node: Bearing, ...}``, one or more bearings, each with its own
+    film and pads, the lowest node's the journal (the rotor's statics load them; no ``bearing``,
+    ``load``, ``mass``, ``unbalance`` or ``cross_coupling`` arguments). On several bearings the
+    columns are those of ``tiltpad simulate`` on a machine file with several bearings
+    (``node0_x``, ..., ``b0_fx``, ``b2_min_film``, ...).
 
     Returns :class:`SimulationResult`. A stop (film collapse) raises
     :class:`SimulationStopped` with the rows reached as ``.result``.
@@ -563,16 +566,26 @@ def simulate(bearing: Bearing | None = None, duration: float = 0.0, speed_rpm=No
 
 def _simulate_matrices(rotor, bearings, duration, speed_rpm, speed_profile, model, forces, output_interval, rtol,
                        integrator) -> SimulationResult:
-    """A rotor of matrices on one tiltpad bearing (see :func:`simulate`)."""
+    """A rotor of matrices on its tiltpad bearings (see :func:`simulate`)."""
     if not isinstance(rotor, Mapping) or "matrices" not in rotor:
         raise _err("rotor", type(rotor).__name__, "a rotor of matrices {'matrices': ..., 'gravity': ..., "
                    "'unbalance': ...} (tiltpad.ross.rotor's export) with bearings={node: Bearing}")
-    if len(bearings) != 1:
-        raise _err("bearings", f"{len(bearings)} bearings",
-                   "one bearing in the time domain (several: `tiltpad modes` on a machine file for now)")
-    (node, bearing), = bearings.items()
-    spec = {k: v for k, v in rotor.items() if k != "bearing_nodes"}
-    spec["bearing_node"] = int(node)
-    sim = Simulation(bearing, model, speed_rpm, speed_profile, forces=forces, rtol=rtol, integrator=integrator,
-                     _matrices=json.dumps(spec))
+    if not isinstance(bearings, Mapping) or len(bearings) == 0:
+        raise _err("bearings", type(bearings).__name__ if not isinstance(bearings, Mapping) else "none",
+                   "{node: Bearing, ...}: a tiltpad bearing at one or more nodes of the rotor")
+    try:
+        nodes = sorted(((int(n), b) for n, b in bearings.items()), key=lambda nb: nb[0])
+    except (TypeError, ValueError):
+        raise _err("bearings", list(bearings), "node numbers (ints) as keys") from None
+    for n, b in nodes:
+        if not isinstance(b, Bearing):
+            raise _err(f"bearings[{n}]", type(b).__name__, "a tiltpad.Bearing")
+    spec = {k: v for k, v in rotor.items() if k not in ("bearing_nodes", "bearing_node")}
+    # In node order: the first (lowest) node's bearing is the journal, the others follow.
+    if len(nodes) == 1:
+        spec["bearing_node"] = nodes[0][0]
+    else:
+        spec["bearing_nodes"] = [n for n, _ in nodes]
+    sim = Simulation(nodes[0][1], model, speed_rpm, speed_profile, forces=forces, rtol=rtol, integrator=integrator,
+                     _matrices=json.dumps(spec), _others=[b for _, b in nodes[1:]])
     return sim.run(duration, output_interval)

@@ -153,16 +153,20 @@ pub fn load_machine(path: &Path) -> Result<Machine, InputError> {
     Ok(Machine { name, rotor, bearings, speed_rpm: cfg.operating.map(|o| o.speed_rpm) })
 }
 
-/// A rotor of matrices on one bearing with its matrices inline (what the Python package's
-/// `simulate(rotor=..., bearings={node: bearing})` hands over): `{"matrices": {dofs, mass,
-/// stiffness, damping, gyroscopic}, "bearing_node": n, "unbalance": [...], "gravity": [gX, gY],
-/// "loads": [...], "cross_coupling": Q, "cross_coupling_node": n}`; fields named `rotor.…`.
+/// A rotor of matrices with its matrices inline (what the Python package's `simulate(rotor=...,
+/// bearings={node: bearing, ...})` hands over): `{"matrices": {dofs, mass, stiffness, damping,
+/// gyroscopic}, "bearing_node": n` (one bearing) or `"bearing_nodes": [n, ...]` (several, in
+/// order), `"unbalance": [...], "gravity": [gX, gY], "loads": [...], "cross_coupling": Q,
+/// "cross_coupling_node": n}`; fields named `rotor.…`.
 pub fn inline_rotor(text: &str) -> Result<MatrixRotor, InputError> {
     #[derive(Deserialize)]
     #[serde(deny_unknown_fields)]
     struct Inline {
         matrices: RotorMatrices,
-        bearing_node: usize,
+        #[serde(default)]
+        bearing_node: Option<usize>,
+        #[serde(default)]
+        bearing_nodes: Option<Vec<usize>>,
         #[serde(default)]
         unbalance: Vec<NodeUnbalance>,
         #[serde(default)]
@@ -178,22 +182,26 @@ pub fn inline_rotor(text: &str) -> Result<MatrixRotor, InputError> {
         e.field = format!("rotor.{}", e.field);
         e
     })?;
-    MatrixRotor::new(
-        &r.matrices,
-        vec![r.bearing_node],
-        r.unbalance,
-        r.gravity,
-        &r.loads,
-        r.cross_coupling,
-        r.cross_coupling_node,
-    )
-    .map_err(|mut e| {
-        if !e.field.starts_with("rotor.") {
-            e.field = match e.field.strip_prefix("bearings[0]") {
-                Some(_) => "bearings".into(),
-                None => format!("rotor.matrices.{}", e.field),
-            };
+    let nodes = match (r.bearing_node, r.bearing_nodes) {
+        (Some(n), None) => vec![n],
+        (None, Some(nodes)) => nodes,
+        (a, _) => {
+            let given = if a.is_some() { "both" } else { "neither" };
+            return Err(InputError::new(
+                "rotor.bearing_node",
+                format!("{given} of bearing_node and bearing_nodes"),
+                "one of them",
+            ));
         }
-        e
-    })
+    };
+    MatrixRotor::new(&r.matrices, nodes, r.unbalance, r.gravity, &r.loads, r.cross_coupling, r.cross_coupling_node)
+        .map_err(|mut e| {
+            if !e.field.starts_with("rotor.") {
+                e.field = match e.field.strip_prefix("bearings") {
+                    Some(_) => "bearings".into(),
+                    None => format!("rotor.matrices.{}", e.field),
+                };
+            }
+            e
+        })
 }
