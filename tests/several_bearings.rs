@@ -8,7 +8,9 @@
 //! - linear identity: the synchronous model's steady unbalance response on two bearings equals
 //!   the whole-rotor frequency response assembled here from the matrices and each bearing's
 //!   synchronous coefficients, and the time-domain Jacobian's eigenvalues are the whole-rotor
-//!   modes of `dynamics::machine`;
+//!   modes of `dynamics::machine`; the KC model's free decay along its least damped mode has
+//!   that mode's frequency and damping, the eigenvalue of `machine_kc_modes`; the KC modes on two
+//!   identical bearings contain the Jeffcott rotor's on one (and its threshold Q);
 //! - an asymmetric rotor (disk off-centre) on two different bearings rests, in the time domain,
 //!   at `dynamics::machine`'s statics, each bearing carrying its share;
 //! - the saved state of a run on two bearings restores bit for bit.
@@ -378,4 +380,138 @@ fn the_kc_modes_on_two_identical_bearings_contain_the_jeffcott_rotors() {
     let t1 = tiltpad::dynamics::linear::threshold(&one, &e1, &jeffcott, ModelKind::Kc).unwrap();
     println!("KC threshold: two bearings {t2:.6e}, Jeffcott {t1:.6e}");
     assert!((t2 - t1).abs() < 5e-6 * t1, "{t2} against {t1}");
+}
+
+/// The state vector of `s` in the layout of `sim` (angle, journal, rotor, every bearing's pads).
+fn pack(sim: &Simulation, s: &SimState) -> Vec<f64> {
+    let l = sim.layout();
+    let mut y = vec![0.0; l.len()];
+    y[0] = s.angle;
+    y[l.journal..l.journal + 4].copy_from_slice(&s.journal);
+    y[l.rotor..l.rotor + l.rotor_len].copy_from_slice(&s.rotor);
+    for (slot, p) in l.all_pads().zip(s.all_pads()) {
+        for (o, v) in
+            [(slot.tilt, p.tilt), (slot.tilt_rate, p.tilt_rate), (slot.pivot, p.pivot), (slot.pivot_rate, p.pivot_rate)]
+        {
+            if let Some(i) = o {
+                y[i] = v;
+            }
+        }
+    }
+    y
+}
+
+/// `s` with the values of the state vector `y` (the inverse of [`pack`]).
+fn unpack(sim: &Simulation, s: &SimState, y: &[f64]) -> SimState {
+    let l = sim.layout();
+    let mut s = s.clone();
+    s.angle = y[0];
+    s.journal.copy_from_slice(&y[l.journal..l.journal + 4]);
+    s.rotor.copy_from_slice(&y[l.rotor..l.rotor + l.rotor_len]);
+    let slots: Vec<_> = l.all_pads().copied().collect();
+    let pads = s.pads.iter_mut().chain(s.other_pads.iter_mut().flatten());
+    for (slot, p) in slots.iter().zip(pads) {
+        for (o, v) in [
+            (slot.tilt, &mut p.tilt),
+            (slot.tilt_rate, &mut p.tilt_rate),
+            (slot.pivot, &mut p.pivot),
+            (slot.pivot_rate, &mut p.pivot_rate),
+        ] {
+            if let Some(i) = o {
+                *v = y[i];
+            }
+        }
+    }
+    s
+}
+
+/// An eigenvector of `a` for its eigenvalue nearest `l`, by inverse iteration.
+fn eigenvector(a: &nalgebra::DMatrix<f64>, l: nalgebra::Complex<f64>) -> nalgebra::DVector<nalgebra::Complex<f64>> {
+    use nalgebra::{Complex, DMatrix, DVector};
+    let n = a.nrows();
+    let shift = l * Complex::new(1.0 + 1e-9, 1e-9);
+    let m = DMatrix::from_fn(n, n, |i, j| {
+        Complex::new(a[(i, j)], 0.0) - if i == j { shift } else { Complex::new(0.0, 0.0) }
+    });
+    let lu = m.lu();
+    let mut v = DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.01 * i as f64, 0.5));
+    for _ in 0..4 {
+        v = lu.solve(&v).unwrap();
+        let norm = v.norm();
+        v /= Complex::new(norm, 0.0);
+    }
+    v
+}
+
+#[test]
+fn a_kc_free_decay_on_two_bearings_has_the_frequency_and_damping_of_its_whole_rotor_mode() {
+    use nalgebra::Complex;
+    use tiltpad::dynamics::machine::machine_kc_modes;
+    // The off-centre disk on two different bearings, no unbalance: a free decay.
+    let rotor = chain(3e7, 1e7, 107.0, 0.0);
+    let (b0, b2) = (common::example("five-pad-jeffcott.json"), common::example("four-pad-lop.json"));
+    let mut models = vec![BearingModel::new(b0.clone()), BearingModel::new(b2.clone())];
+    let w = omega();
+    let eq = machine_equilibrium(&rotor, &mut models, w).unwrap();
+    let modes = machine_kc_modes(&rotor, &models, &eq, 0.0);
+    let mut settings = Settings::default();
+    // Tight, so that the integrator's error (it scales with rtol) is far below the check.
+    settings.tolerances.rtol = 1e-8;
+    let bearings = vec![(b0.clone(), ModelKind::Kc), (b2, ModelKind::Kc)];
+    let mut sim = Simulation::machine(&rotor, bearings, inputs([0.0; 2]), settings, Arc::new(NoStore)).unwrap();
+    // The time domain's Jacobian at rest has the whole-rotor KC eigenvalues.
+    let jac = sim.jacobian().unwrap();
+    let eigen = jac.complex_eigenvalues();
+    let worst = modes
+        .iter()
+        .map(|m| eigen.iter().map(|l| (l - m.eigenvalue).norm()).fold(f64::INFINITY, f64::min) / m.eigenvalue.norm())
+        .fold(0.0, f64::max);
+    println!("KC Jacobian against machine_kc_modes: {worst:.2e} over {} modes", modes.len());
+    // Two assemblies (dynamics::machine's linear system and Simulation::machine's, the latter with
+    // the rotor angle and the unloaded pads' decoupled DOFs) of one state matrix, in two
+    // eigenproblems (18 against 23 states): observed 2.9e-7 at worst, in the heavily damped modes
+    // (Re λ ≈ −Im λ, whose eigenvalues are the most sensitive to the QR's rounding on this
+    // non-normal matrix with entries from 1 to 1e6), 1e-9 to 2e-9 for the two least damped;
+    // 1e-6 allowed.
+    assert!(worst < 1e-6, "{worst:.3e}");
+    // Started along the least damped mode's eigenvector, the rotor decays along it:
+    // y(t) = y₀ + Re(v e^{λt}), v scaled to 1e-2 Cp at the rotor's stations.
+    let first =
+        modes.iter().filter(|m| m.frequency > 0.0).min_by(|a, b| a.log_decrement.total_cmp(&b.log_decrement)).unwrap();
+    let l = first.eigenvalue;
+    let mut v = eigenvector(&jac, l);
+    let (lay, cp) = (sim.layout().clone(), b0.clearance);
+    // Every station's displacements (the rotor's own position states: not its rates `node1_vx`).
+    let names = sim.rotor_state_names();
+    let positions = (0..lay.rotor_len).filter(|&k| !names[k].contains("_v")).map(|k| lay.rotor + k);
+    let stations: Vec<usize> = [lay.journal, lay.journal + 1].into_iter().chain(positions).collect();
+    let size = stations.iter().map(|&i| v[i].norm()).fold(0.0, f64::max);
+    v *= Complex::new(1e-2 * cp / size, 0.0);
+    let s0 = sim.state().clone();
+    let y0 = pack(&sim, &s0);
+    let start: Vec<f64> =
+        y0.iter().zip(v.iter()).enumerate().map(|(i, (y, v))| if i == 0 { *y } else { y + v.re }).collect();
+    sim.set_state(unpack(&sim, &s0, &start)).unwrap();
+    let period = 2.0 * PI / l.im;
+    let mut err: f64 = 0.0;
+    for _ in 0..40 {
+        sim.step(period / 20.0).unwrap();
+        let t = sim.state().time;
+        let y = pack(&sim, sim.state());
+        let e = (l * t).exp();
+        for &i in &stations {
+            err = err.max((y[i] - y0[i] - (v[i] * e).re).abs());
+        }
+    }
+    println!(
+        "KC free decay along {:.2} Hz, log dec {:.4}: largest departure {:.2e} of 1e-2 Cp",
+        l.im / (2.0 * PI),
+        first.log_decrement,
+        err / (1e-2 * cp)
+    );
+    // Two periods at rtol 1e-8: observed 2.3e-5 of the amplitude (the integrator's: its absolute
+    // scale is 1e-8 Cp per step; with steps capped at 1e-5 s the same check on one bearing fell
+    // from 5e-3 to 2e-8, so it is the integration, not the model); 1e-4 allowed. A frequency or
+    // a damping (Re λ against |λ|) off by 1e-5 would leave the decay by about 2π · 2 · 1e-5.
+    assert!(err < 1e-4 * 1e-2 * cp, "left the mode by {:.3e} of its amplitude", err / (1e-2 * cp));
 }
