@@ -515,3 +515,39 @@ fn a_kc_free_decay_on_two_bearings_has_the_frequency_and_damping_of_its_whole_ro
     // a damping (Re λ against |λ|) off by 1e-5 would leave the decay by about 2π · 2 · 1e-5.
     assert!(err < 1e-4 * 1e-2 * cp, "left the mode by {:.3e} of its amplitude", err / (1e-2 * cp));
 }
+
+#[test]
+fn the_film_limit_stops_a_run_at_whichever_bearing_reaches_it() {
+    // A heavy unbalance (0.3 kg m: 161 kN at 7000 rpm) at node 2, over the four-pad bearing:
+    // its film closes, the five-pad bearing's at node 0 does not.
+    let mut rotor = chain(3e7, 1e7, 107.0, 0.0);
+    rotor.unbalance = vec![NodeUnbalance { node: 2, magnitude: 0.3, phase_deg: 0.0 }];
+    let (b0, b2) = (common::example("five-pad-jeffcott.json"), common::example("four-pad-lop.json"));
+    let bearings = vec![(b0.clone(), ModelKind::Nonlinear), (b2.clone(), ModelKind::Nonlinear)];
+    let mut sim =
+        Simulation::machine(&rotor, bearings, inputs([0.0; 2]), Settings::default(), Arc::new(NoStore)).unwrap();
+    let e = sim.step(0.02).unwrap_err();
+    let SimError::Stopped { time, reason } = &e else { panic!("{e}") };
+    println!("{e}");
+    assert!(*time > 0.0 && *time < 0.02);
+    assert!(reason.contains("the bearing at node 2"), "{reason}");
+    let o = sim.outputs();
+    // Stopped where bearing 2's film meets its limit (2 % of its own clearance, located on the
+    // dense output: observed equal to the 7 digits printed; 1e-3 of it allowed); bearing 0's film
+    // is well open (observed 2.5e-5 m, 11 times its limit).
+    let limit = 0.02 * b2.clearance;
+    println!(
+        "films at the stop: node 2 {:.6e} m (limit {limit:.6e}), node 0 {:.4e} m",
+        o.others[0].min_film, o.min_film
+    );
+    assert!((o.others[0].min_film - limit).abs() < 1e-3 * limit, "{} against {limit}", o.others[0].min_film);
+    assert!(o.min_film > 5.0 * 0.02 * b0.clearance, "{}", o.min_film);
+    // A wrong number of bearings is refused by field.
+    let one = vec![(b0, ModelKind::Nonlinear)];
+    let Err(SimError::Input(e)) =
+        Simulation::machine(&rotor, one, inputs([0.0; 2]), Settings::default(), Arc::new(NoStore))
+    else {
+        panic!("one bearing for two nodes was taken")
+    };
+    assert!(e.field == "bearings" && e.allowed.contains("[0, 2]"), "{e}");
+}

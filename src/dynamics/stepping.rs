@@ -40,8 +40,12 @@ impl Simulation {
                         let seconds = self.time_budget.map_or(0.0, |b| b.as_secs_f64());
                         return Err(SimError::TimeLimit { time: self.state.time, seconds });
                     }
-                    AdvanceError::Limit { reason, .. } => {
+                    AdvanceError::Limit { reason, .. } if self.system.others.is_empty() => {
                         format!("{reason} of {:.4e} m", self.system.min_film)
+                    }
+                    AdvanceError::Limit { reason, .. } => {
+                        let (name, limit) = self.limiting_bearing();
+                        format!("{reason} of {limit:.4e} m at {name}")
                     }
                 };
                 Err(SimError::Stopped { time: self.state.time, reason })
@@ -107,5 +111,28 @@ impl Simulation {
                 result.map(|()| stats).map_err(|e| (stats, e))
             }
         }
+    }
+}
+
+impl Simulation {
+    /// On several bearings: the bearing whose film is nearest its limit at the current state (the
+    /// one a film-limit stop was for), named as errors name it, and its limit [m].
+    fn limiting_bearing(&mut self) -> (String, f64) {
+        self.pack();
+        let omega = self.inputs.speed.at(self.state.time).0;
+        let y = self.y.clone();
+        let first = self.system.min_film_of(omega, &y) - self.system.min_film;
+        let first_name = match self.first_bearing_node() {
+            Some(n) => format!("the bearing at node {n}"),
+            None => "the bearing".into(),
+        };
+        let mut nearest = (first, first_name, self.system.min_film);
+        let films = self.system.other_min_films(omega, &y);
+        for (o, f) in self.system.others.iter().zip(films) {
+            if f - o.min_film < nearest.0 {
+                nearest = (f - o.min_film, o.name.clone(), o.min_film);
+            }
+        }
+        (nearest.1, nearest.2)
     }
 }
