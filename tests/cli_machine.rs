@@ -45,8 +45,18 @@ fn the_symmetric_rotor_on_two_bearings_has_the_jeffcott_modes_and_shares_its_wei
     for (_, f, d) in &jeffcott {
         // The symmetric modes are the Jeffcott rotor's (printed to 6 decimals).
         assert!(
-            two.iter().any(|(_, g, e)| (g - f).abs() <= 2e-6 && (e - d).abs() <= 2e-6),
+            two.iter().any(|(m, g, e)| m == "synchronous" && (g - f).abs() <= 2e-6 && (e - d).abs() <= 2e-6),
             "{f} Hz {d} not in {two:?}"
+        );
+    }
+    // The KC model on both bearings (pad DOFs kept) has the Jeffcott rotor's KC modes too: the
+    // eigenvalues agree to 5e-10 (tests/several_bearings.rs); printed to 6 decimals, 2e-6.
+    let kc: Vec<_> = modes_csv("examples/five-pad-jeffcott.json").into_iter().filter(|m| m.0 == "kc").collect();
+    assert!(!kc.is_empty());
+    for (_, f, d) in &kc {
+        assert!(
+            two.iter().any(|(m, g, e)| m == "kc" && (g - f).abs() <= 2e-6 && (e - d).abs() <= 2e-6),
+            "KC {f} Hz {d} not in {two:?}"
         );
     }
 }

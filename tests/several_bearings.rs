@@ -551,3 +551,48 @@ fn the_film_limit_stops_a_run_at_whichever_bearing_reaches_it() {
     };
     assert!(e.field == "bearings" && e.allowed.contains("[0, 2]"), "{e}");
 }
+
+#[test]
+fn a_run_up_through_the_critical_speed_on_two_bearings_is_the_jeffcott_rotors_on_one() {
+    // docs/plots/run-up-two-bearings.svg: 3000 to 6000 rpm in 0.6 s through the first mode
+    // (about 4200 rpm), nonlinear films, every 2 ms compared.
+    let speed = SpeedProfile::Piecewise(vec![(0.0, 3000.0 * PI / 30.0), (0.6, 6000.0 * PI / 30.0)]);
+    let m = machine_file("symmetric-two-bearings.json");
+    let bearings = m.bearings.iter().map(|(_, b)| (b.clone(), ModelKind::Nonlinear)).collect();
+    let run = Inputs { speed: speed.clone(), ..inputs([0.0; 2]) };
+    let mut two = Simulation::machine(&m.rotor, bearings, run, Settings::default(), Arc::new(NoStore)).unwrap();
+    let b = common::example("five-pad-jeffcott.json");
+    let rotor = Rotor {
+        kind: RotorKind::Jeffcott { disk_mass: 100.0, shaft_stiffness: 2e7, journal_mass: 20.0 },
+        unbalance: ME,
+        cross_coupling: 0.0,
+    };
+    let run = Inputs { speed, ..inputs([LOAD, 0.0]) };
+    let mut one = Simulation::new(b.clone(), rotor, ModelKind::Nonlinear, run, Settings::default()).unwrap();
+    let (xd, yd) = (state(&two, "node1_x"), state(&two, "node1_y"));
+    let sag =
+        [two.state().rotor[xd] - one.state().disk.unwrap()[0], two.state().rotor[yd] - one.state().disk.unwrap()[1]];
+    let (mut journal, mut disk, mut peak): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for _ in 0..300 {
+        two.step(2e-3).unwrap();
+        one.step(2e-3).unwrap();
+        let (a, c) = (two.state(), one.state());
+        let d = c.disk.unwrap();
+        for k in 0..2 {
+            journal = journal.max((a.journal[k] - c.journal[k]).abs());
+            disk = disk.max((a.rotor[[xd, yd][k]] - sag[k] - d[k]).abs());
+            peak = peak.max((d[k] - c.journal[k]).abs());
+        }
+    }
+    let cp = b.clearance;
+    println!(
+        "run-up: journal {:.2e} Cp, disk {:.2e} Cp (the disk's orbit about the journal up to {:.2} Cp)",
+        journal / cp,
+        disk / cp,
+        peak / cp
+    );
+    // As the steady identity above (the integrator's error in two assemblies), over 60 times as
+    // long and through the resonance: observed 6.2e-7 Cp (journal) and 3.0e-5 Cp (disk, whose
+    // orbit about the journal reaches 2.3 Cp); allowed 3e-6 and 1.5e-4 Cp.
+    assert!(journal < 3e-6 * cp && disk < 1.5e-4 * cp, "journal {:.3e} Cp, disk {:.3e} Cp", journal / cp, disk / cp);
+}
