@@ -291,25 +291,7 @@ impl Simulation {
     ) -> Result<Self, SimError> {
         inputs.check()?;
         let limits = InputLimits::of(&bearing);
-        limits.check(&inputs)?;
-        check_settings(&settings)?;
-        if settings.massless == Massless::Algebraic && settings.integrator == IntegratorKind::Dopri5 {
-            return Err(InputError::new(
-                "massless",
-                "algebraic",
-                "condensed with the explicit integrator (algebraic rows need a linearly implicit one)",
-            )
-            .into());
-        }
-        let (omega0, _) = inputs.speed.at(0.0);
-        if !(omega0 > 0.0) {
-            return Err(InputError::new(
-                "speed at t = 0",
-                format!("{omega0} rad/s"),
-                "a speed > 0 (the film carries no load at rest: start a run-up from a low speed)",
-            )
-            .into());
-        }
+        let omega0 = check_start(&inputs, &limits, &settings)?;
         let op = OperatingPoint { omega: omega0, load: inputs.static_load };
         let clearance = bearing.clearance;
         let rpiv = bearing.pivot_radius();
@@ -810,6 +792,31 @@ impl Simulation {
             self.refresh_outputs(true)
         }
     }
+}
+
+/// The inputs (already finite) within `limits`, the settings a simulation can run with, and a
+/// start at a speed the film carries: the initial speed [rad/s].
+fn check_start(inputs: &Inputs, limits: &InputLimits, settings: &Settings) -> Result<f64, SimError> {
+    limits.check(inputs)?;
+    check_settings(settings)?;
+    if settings.massless == Massless::Algebraic && settings.integrator == IntegratorKind::Dopri5 {
+        return Err(InputError::new(
+            "massless",
+            "algebraic",
+            "condensed with the explicit integrator (algebraic rows need a linearly implicit one)",
+        )
+        .into());
+    }
+    let (omega0, _) = inputs.speed.at(0.0);
+    if !(omega0 > 0.0) {
+        return Err(InputError::new(
+            "speed at t = 0",
+            format!("{omega0} rad/s"),
+            "a speed > 0 (the film carries no load at rest: start a run-up from a low speed)",
+        )
+        .into());
+    }
+    Ok(omega0)
 }
 
 /// Tolerances and limits a simulation can run with.

@@ -42,25 +42,7 @@ impl Simulation {
         let first = InputLimits::of(&bearings[0].0);
         let max_speed = bearings.iter().map(|(b, _)| InputLimits::of(b).max_speed).fold(first.max_speed, f64::min);
         let limits = InputLimits { max_speed, max_force: first.max_force };
-        limits.check(&inputs)?;
-        check_settings(&settings)?;
-        if settings.massless == Massless::Algebraic && settings.integrator == IntegratorKind::Dopri5 {
-            return Err(InputError::new(
-                "massless",
-                "algebraic",
-                "condensed with the explicit integrator (algebraic rows need a linearly implicit one)",
-            )
-            .into());
-        }
-        let (omega0, _) = inputs.speed.at(0.0);
-        if !(omega0 > 0.0) {
-            return Err(InputError::new(
-                "speed at t = 0",
-                format!("{omega0} rad/s"),
-                "a speed > 0 (the film carries no load at rest: start a run-up from a low speed)",
-            )
-            .into());
-        }
+        let omega0 = check_start(&inputs, &limits, &settings)?;
         // The statics with the inputs' static load at the first bearing's node.
         let mut loaded = rotor.clone();
         let xy = rotor.xy(nodes[0]);
