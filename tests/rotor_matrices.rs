@@ -148,23 +148,7 @@ fn a_matrix_rotor_made_to_be_the_jeffcott_rotor_has_its_modes_and_unbalance_resp
 /// k_s = 2k, the antisymmetric one leaves the disk still.
 fn two_bearing_rotor(gravity: f64) -> MatrixRotor {
     let k = 0.5 * SHAFT;
-    let mut mass = vec![vec![0.0; 6]; 6];
-    let mut stiffness = vec![vec![0.0; 6]; 6];
-    for (node, m) in [JOURNAL, DISK, JOURNAL].into_iter().enumerate() {
-        for a in 0..2 {
-            mass[2 * node + a][2 * node + a] = m;
-        }
-    }
-    for (p, q) in [(0, 1), (1, 2)] {
-        for a in 0..2 {
-            let (i, j) = (2 * p + a, 2 * q + a);
-            stiffness[i][i] += k;
-            stiffness[j][j] += k;
-            stiffness[i][j] -= k;
-            stiffness[j][i] -= k;
-        }
-    }
-    let m = RotorMatrices { dofs: vec!["x".into(), "y".into()], mass, stiffness, damping: None, gyroscopic: None };
+    let m = common::spring_chain(&[JOURNAL, DISK, JOURNAL], &[k, k]);
     MatrixRotor::new(&m, vec![0, 2], vec![], [gravity, 0.0], &[], 0.0, None).unwrap()
 }
 

@@ -22,7 +22,7 @@ use std::sync::Arc;
 
 use tiltpad::config::machine::load_machine;
 use tiltpad::dynamics::machine::{machine_equilibrium, machine_modes};
-use tiltpad::dynamics::rotor::matrices::{MatrixRotor, NodeUnbalance, RotorMatrices};
+use tiltpad::dynamics::rotor::matrices::{MatrixRotor, NodeUnbalance};
 use tiltpad::dynamics::*;
 use tiltpad::*;
 
@@ -127,24 +127,7 @@ fn two_identical_bearings_under_the_symmetric_rotor_move_as_the_jeffcott_rotor_o
 /// Journal, disk, journal on springs `ka` (node 0 to the disk) and `kb` (disk to node 2), under
 /// gravity `g` along x, unbalance `me` at the disk.
 fn chain(ka: f64, kb: f64, g: f64, me: f64) -> MatrixRotor {
-    let masses = [20.0, 100.0, 20.0];
-    let mut mass = vec![vec![0.0; 6]; 6];
-    let mut stiffness = vec![vec![0.0; 6]; 6];
-    for (node, m) in masses.into_iter().enumerate() {
-        for a in 0..2 {
-            mass[2 * node + a][2 * node + a] = m;
-        }
-    }
-    for (p, q, k) in [(0, 1, ka), (1, 2, kb)] {
-        for a in 0..2 {
-            let (i, j) = (2 * p + a, 2 * q + a);
-            stiffness[i][i] += k;
-            stiffness[j][j] += k;
-            stiffness[i][j] -= k;
-            stiffness[j][i] -= k;
-        }
-    }
-    let m = RotorMatrices { dofs: vec!["x".into(), "y".into()], mass, stiffness, damping: None, gyroscopic: None };
+    let m = common::spring_chain(&[20.0, 100.0, 20.0], &[ka, kb]);
     let unbalance = vec![NodeUnbalance { node: 1, magnitude: me, phase_deg: 0.0 }];
     MatrixRotor::new(&m, vec![0, 2], unbalance, [g, 0.0], &[], 0.0, None).unwrap()
 }

@@ -326,17 +326,10 @@ impl Simulation {
         let massless = settings.massless;
         let rotor_states = rotor.states();
         let layout = StateLayout::new(&model.bearing, rotor_states.len(), kind != ModelKind::Synchronous, massless);
-        let n = layout.len();
         // Absolute error scales: positions Cp, velocities Cp Ω_max, tilts Cp / Rpiv.
         let omega_max = inputs.speed.max_until(0.0).max(1.0);
         let rtol = settings.tolerances.rtol;
-        let mut scale = vec![rtol * clearance; n];
-        scale[ANGLE] = rtol;
-        let journal_sizes = [StateSize::Position, StateSize::Position, StateSize::Velocity, StateSize::Velocity];
-        let sizes = journal_sizes.into_iter().chain(rotor_states.iter().map(|s| s.size));
-        for (i, size) in (layout.journal..).zip(sizes) {
-            scale[i] = rotor::error_scale(rtol, size, clearance, omega_max);
-        }
+        let mut scale = rotor_scales(&layout, &rotor_states, clearance, omega_max, rtol);
         pad_scales(&layout.pads, clearance, rpiv, omega_max, rtol, &mut scale);
         let pads: Vec<PadState> =
             eq.pads.iter().map(|p| PadState { tilt: p.tilt, pivot: p.pivot, ..Default::default() }).collect();
@@ -840,6 +833,27 @@ fn check_settings(s: &Settings) -> Result<(), InputError> {
 
 /// The integrator's absolute error scales of a bearing's pad states: tilts Cp / Rpiv, deflections
 /// Cp, their rates those times Ω_max, times the relative tolerance.
+/// The integrator's absolute error scales of a layout of `n` states before the pads': the rotor
+/// angle's `rtol`, the journal's and the rotor model's own states by their physical sizes
+/// (clearance-scaled, [`rotor::error_scale`]); the pads' slots are left at `rtol · clearance`
+/// for [`pad_scales`]. One place for a rotor on one bearing and on several.
+fn rotor_scales(
+    layout: &StateLayout,
+    rotor_states: &[rotor::RotorState],
+    clearance: f64,
+    omega_max: f64,
+    rtol: f64,
+) -> Vec<f64> {
+    let mut scale = vec![rtol * clearance; layout.len()];
+    scale[ANGLE] = rtol;
+    let journal_sizes = [StateSize::Position, StateSize::Position, StateSize::Velocity, StateSize::Velocity];
+    let sizes = journal_sizes.into_iter().chain(rotor_states.iter().map(|s| s.size));
+    for (i, size) in (layout.journal..).zip(sizes) {
+        scale[i] = rotor::error_scale(rtol, size, clearance, omega_max);
+    }
+    scale
+}
+
 fn pad_scales(pads: &[layout::PadSlots], clearance: f64, rpiv: f64, omega_max: f64, rtol: f64, scale: &mut [f64]) {
     let tilt = clearance / rpiv;
     for s in pads {

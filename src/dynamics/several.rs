@@ -64,17 +64,10 @@ impl Simulation {
         }
         // Error scales as on one bearing, every station's clearance-scaled as the journal's;
         // each bearing's pads by its own clearance and pivot radius.
-        let n = layout.len();
         let omega_max = inputs.speed.max_until(0.0).max(1.0);
         let rtol = settings.tolerances.rtol;
         let clearance = bearings[0].0.clearance;
-        let mut scale = vec![rtol * clearance; n];
-        scale[ANGLE] = rtol;
-        let journal_sizes = [StateSize::Position, StateSize::Position, StateSize::Velocity, StateSize::Velocity];
-        let sizes = journal_sizes.into_iter().chain(rotor_states.iter().map(|s| s.size));
-        for (i, size) in (layout.journal..).zip(sizes) {
-            scale[i] = rotor::error_scale(rtol, size, clearance, omega_max);
-        }
+        let mut scale = rotor_scales(&layout, &rotor_states, clearance, omega_max, rtol);
         for (view, (b, _)) in std::iter::once(&layout).chain(&layout.others).zip(&bearings) {
             pad_scales(&view.pads, b.clearance, b.pivot_radius(), omega_max, rtol, &mut scale);
         }

@@ -204,3 +204,34 @@ pub fn python_host(script: &str, name: &str, expect: &str) -> String {
     assert!(stdout.contains(expect), "{script}: no \"{expect}\" in\n{stdout}");
     stdout
 }
+
+/// The lateral (x, y) matrices of masses on a chain of springs: node k has mass `masses[k]`,
+/// spring `springs[k]` joins node k and k + 1 (a journal–disk–journal rotor is three masses
+/// and two springs). DOFs `["x", "y"]` per node, no damping, no gyroscopics.
+#[allow(dead_code)]
+pub fn spring_chain(masses: &[f64], springs: &[f64]) -> tiltpad::dynamics::rotor::matrices::RotorMatrices {
+    let n = 2 * masses.len();
+    let mut mass = vec![vec![0.0; n]; n];
+    let mut stiffness = vec![vec![0.0; n]; n];
+    for (node, m) in masses.iter().enumerate() {
+        for a in 0..2 {
+            mass[2 * node + a][2 * node + a] = *m;
+        }
+    }
+    for (p, k) in springs.iter().enumerate() {
+        for a in 0..2 {
+            let (i, j) = (2 * p + a, 2 * (p + 1) + a);
+            stiffness[i][i] += k;
+            stiffness[j][j] += k;
+            stiffness[i][j] -= k;
+            stiffness[j][i] -= k;
+        }
+    }
+    tiltpad::dynamics::rotor::matrices::RotorMatrices {
+        dofs: vec!["x".into(), "y".into()],
+        mass,
+        stiffness,
+        damping: None,
+        gyroscopic: None,
+    }
+}
