@@ -156,15 +156,30 @@ class NonlinearBearings:
     element at the node the whole film force is explicit and the step must resolve the film's
     stiffness on the node mass.
 
+    ``load``: the static load [N] in tiltpad's frame (a number along X or [Wx, Wy]), one for all
+    bearings or a mapping node → load (e.g. :func:`bearing_loads` of the rotor's export: the
+    weight's share of each bearing); default each bearing file's.
+
+    ``speed_profile`` [(t, rpm), ...] (piecewise linear, t from the time response's start, as
+    :func:`tiltpad.simulate`'s): a run-up. The films then turn at the profile's speed at each
+    step (``speed_rpm`` is ignored; the pads start at the equilibrium at the profile's first
+    speed), and a bearing element whose coefficients vary with speed is subtracted at the
+    profile's speed at the step's end, as ROSS's Newmark assembles its K(speed[step]) and
+    C(speed[step]) (pass ROSS the speed array ``speed_at(profile, t)``). Bearing elements of
+    constant coefficients keep ROSS's matrices constant (its fast path).
+
     Call :meth:`reset` (or make a new one) before another time response. ``history`` holds
     each bearing's pads and minimum film after every step when ``record=True``.
     """
 
-    def __init__(self, rotor, bearings: Mapping[int, Bearing], speed_rpm: float, load=None,
+    def __init__(self, rotor, bearings: Mapping[int, Bearing], speed_rpm: float | None = None, load=None,
                  load_angle_deg: float = -90.0, subtract_linear: bool = True, rtol: float = 1e-6,
-                 record: bool = False, model: str = "nonlinear"):
+                 record: bool = False, model: str = "nonlinear", speed_profile=None):
         self.rotor = rotor
-        self.speed_rpm = float(speed_rpm)
+        self.speed_profile = None if speed_profile is None else [(float(a), float(r)) for a, r in speed_profile]
+        if self.speed_profile is None and speed_rpm is None:
+            raise ValueError("nonlinear_bearings: give speed_rpm or speed_profile")
+        self.speed_rpm = float(self.speed_profile[0][1] if self.speed_profile is not None else speed_rpm)
         self.omega = self.speed_rpm * math.pi / 30.0
         self.frame = _frame(load_angle_deg)
         self.record = record
@@ -175,21 +190,34 @@ class NonlinearBearings:
         self.ndof = rotor.ndof
         self.number_dof = rotor.number_dof
         self.linear = {}
+        self._varying = {}
         if subtract_linear:
             for brg in rotor.bearing_elements:
                 if brg.n in self._spec and brg.n_link is None:
                     k = np.asarray(brg.K(self.omega))[:2, :2]
                     c = np.asarray(brg.C(self.omega))[:2, :2]
                     self.linear[brg.n] = (np.array(k, dtype=float), np.array(c, dtype=float))
+                    if self.speed_profile is not None and getattr(brg, "frequency", None) is not None:
+                        self._varying[brg.n] = brg
         self.reset()
+
+    def _load_of(self, node):
+        if isinstance(self._load, Mapping):
+            return self._load[node]
+        return self._load
 
     def reset(self) -> None:
         """Pads back to the static equilibrium, for a new time response."""
         self.elements = {}
         for node, b in self._spec.items():
-            e = Simulation.bearing_element(b, model=self._model, speed_rpm=self.speed_rpm, load=self._load,
-                                           rtol=self._rtol)
-            w = b.load if self._load is None else None
+            load = self._load_of(node)
+            if self.speed_profile is not None:
+                e = Simulation.bearing_element(b, model=self._model, speed_profile=self.speed_profile, load=load,
+                                               rtol=self._rtol)
+            else:
+                e = Simulation.bearing_element(b, model=self._model, speed_rpm=self.speed_rpm, load=load,
+                                               rtol=self._rtol)
+            w = b.load if load is None else None
             if w is None:
                 # The static load as the element resolved it: the film carries −W at equilibrium.
                 w = -np.asarray(e.outputs()["force"])
@@ -215,7 +243,13 @@ class NonlinearBearings:
             fx, fy = elem.advance_element([eq[0] + qt[0], eq[1] + qt[1], vt[0], vt[1]], dt)
             f = t.T @ (np.array([fx, fy]) + w)
             if node in self.linear:
-                k, c = self.linear[node]
+                if node in self._varying:
+                    w_end = speed_at(self.speed_profile, elem.time) * math.pi / 30.0
+                    brg = self._varying[node]
+                    k = np.asarray(brg.K(w_end), dtype=float)[:2, :2]
+                    c = np.asarray(brg.C(w_end), dtype=float)[:2, :2]
+                else:
+                    k, c = self.linear[node]
                 # ROSS's implicit step applies -(K q + C q') of this element at the step's end:
                 # added back at the same predicted state, the explicit part is the remainder.
                 f = f + k @ (q + v * dt) + c @ v
@@ -228,10 +262,12 @@ class NonlinearBearings:
         return rhs
 
 
-def nonlinear_bearings(rotor, bearings: Mapping[int, Bearing], speed_rpm: float, **kwargs) -> NonlinearBearings:
+def nonlinear_bearings(rotor, bearings: Mapping[int, Bearing], speed_rpm: float | None = None,
+                       **kwargs) -> NonlinearBearings:
     """The ``add_to_RHS`` callable for ROSS's Newmark time response with nonlinear tiltpad
-    bearings at the given nodes; see :class:`NonlinearBearings` (keyword arguments ``load``,
-    ``load_angle_deg``, ``subtract_linear``, ``rtol``, ``record``, and ``model``: "nonlinear"
+    bearings at the given nodes; see :class:`NonlinearBearings` (keyword arguments ``load``
+    (one, or node → load), ``load_angle_deg``, ``subtract_linear``, ``rtol``, ``record``,
+    ``speed_profile`` (a run-up, in place of ``speed_rpm``), and ``model``: "nonlinear"
     (default), or tiltpad's linear "kc" (pad DOFs kept) or "synchronous" models).
 
     >>> rhs = tiltpad.ross.nonlinear_bearings(rotor, {0: b, 2: b}, 7000)     # doctest: +SKIP
@@ -244,14 +280,51 @@ def nonlinear_bearings(rotor, bearings: Mapping[int, Bearing], speed_rpm: float,
     return NonlinearBearings(rotor, bearings, speed_rpm, **kwargs)
 
 
-def unbalance_force(rotor, node: int, unbalance: float, speed_rpm: float, t: np.ndarray, phase: float = 0.0) -> np.ndarray:
-    """ROSS's force array (len(t), ndof) for an unbalance m e [kg m] at ``node`` at constant
-    speed: m e Ω² (cos(Ωt + φ), sin(Ωt + φ)), as ROSS's unbalance response defines it."""
-    w = speed_rpm * math.pi / 30.0
+def speed_at(speed_profile, t):
+    """The speed [rpm] of a piecewise-linear profile [(t, rpm), ...] at time(s) ``t`` (held
+    constant before the first point and after the last, as tiltpad's core does)."""
+    ts = np.array([p[0] for p in speed_profile], dtype=float)
+    rs_ = np.array([p[1] for p in speed_profile], dtype=float)
+    return np.interp(t, ts, rs_)
+
+
+def rotor_angle(speed_profile, t):
+    """The rotor angle φ(t) = ∫₀ᵗ Ω dt [rad] of a piecewise-linear profile (exact: the
+    integral of each linear piece), and Ω̇ [rad/s²], at the times ``t``."""
+    ts = np.array([p[0] for p in speed_profile], dtype=float)
+    w = np.array([p[1] for p in speed_profile], dtype=float) * math.pi / 30.0
+    t = np.asarray(t, dtype=float)
+    # Knots with the constant ends: before ts[0] and after ts[-1] the speed is held.
+    knots = np.concatenate([[min(0.0, ts[0])], ts, [max(ts[-1], t.max(initial=0.0))]])
+    speeds = np.concatenate([[w[0]], w, [w[-1]]])
+    cum = np.concatenate([[0.0], np.cumsum(np.diff(knots) * 0.5 * (speeds[1:] + speeds[:-1]))])
+    k = np.clip(np.searchsorted(knots, t, side="right") - 1, 0, len(knots) - 2)
+    span = knots[k + 1] - knots[k]
+    slope = np.where(span > 0, (speeds[k + 1] - speeds[k]) / np.where(span > 0, span, 1.0), 0.0)
+    dt = t - knots[k]
+    angle = cum[k] + speeds[k] * dt + 0.5 * slope * dt * dt
+    return angle, slope
+
+
+def unbalance_force(rotor, node: int, unbalance: float, speed_rpm: float | None, t: np.ndarray, phase: float = 0.0,
+                    speed_profile=None) -> np.ndarray:
+    """ROSS's force array (len(t), ndof) for an unbalance m e [kg m] at ``node``: at constant
+    speed m e Ω² (cos(Ωt + φ), sin(Ωt + φ)), as ROSS's unbalance response defines it; with
+    ``speed_profile`` [(t, rpm), ...] (``speed_rpm`` ignored) the run-up's force at the rotor
+    angle θ = ∫Ω dt + φ, m e (Ω² cos θ + Ω̇ sin θ, Ω² sin θ − Ω̇ cos θ), as tiltpad's core
+    applies it."""
     f = np.zeros((len(t), rotor.ndof))
     i = rotor.number_dof * node
-    f[:, i] = unbalance * w * w * np.cos(w * t + phase)
-    f[:, i + 1] = unbalance * w * w * np.sin(w * t + phase)
+    if speed_profile is None:
+        w = speed_rpm * math.pi / 30.0
+        f[:, i] = unbalance * w * w * np.cos(w * t + phase)
+        f[:, i + 1] = unbalance * w * w * np.sin(w * t + phase)
+        return f
+    angle, wdot = rotor_angle(speed_profile, t)
+    w = speed_at(speed_profile, t) * math.pi / 30.0
+    th = angle + phase
+    f[:, i] = unbalance * (w * w * np.cos(th) + wdot * np.sin(th))
+    f[:, i + 1] = unbalance * (w * w * np.sin(th) - wdot * np.cos(th))
     return f
 
 
