@@ -2,11 +2,11 @@
 (a rotor of matrices exported by ``tiltpad.ross.rotor``, each bearing with its own film and pads)
 against ROSS 2.3.0 on the same rotor.
 
-The rotor. Not ROSS's ``compressor_example()`` (the modes test in test_ross.py uses it): its 56
-nodes make a state of 448 rotor states, and tiltpad's implicit integrator refactors that dense
-Jacobian at every step (0.001 of real time in the KC model, measured: 36 s of CPU for 0.05 s),
-while its first bending pair on these bearings is lightly damped (log dec 0.06-0.08 at 335-349
-Hz), so the steady unbalance response needs some 0.3 s: minutes per run. Here a ROSS rotor of
+The rotor. ROSS's ``compressor_example()`` (the modes test in test_ross.py uses it) is here
+opt-in (TILTPAD_PY_SLOW=1): its 56 nodes make 448 rotor states, whose dense Jacobian tiltpad's
+implicit integrator refactors at every step, and its first bending pair on these bearings is
+lightly damped (log dec 0.06-0.08 at 335-349 Hz), so its steady unbalance response needs 0.3 s
+simulated: about 60 s of CPU. By default, and for the run-up, a ROSS rotor of
 ROSS's own elements with the compressor's topology (two end bearings, a flexible shaft, a disk):
 a steel shaft of six Timoshenko elements (1 m, the bearing's journal diameter 101.6 mm, shear,
 rotary inertia and gyroscopics on, ROSS's defaults) and a steel disk (0.5 m across, 0.1 m wide) at
@@ -17,6 +17,7 @@ rpm (log dec 1.74, 1.25), the disk's bending on the films; 7 nodes, 28 lateral D
 """
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -97,6 +98,35 @@ def test_the_kc_steady_unbalance_response_in_the_time_domain_equals_rosss(machin
         assert np.all(rel < 5e-3), (n, got, want, rel)
         # The disk moves about 1 um, the journals 0.3 um (a well-conditioned comparison).
         assert np.all(np.abs(want) > 1e-7)
+
+
+@pytest.mark.skipif(not os.environ.get("TILTPAD_PY_SLOW"), reason="opt-in (about 60 s): TILTPAD_PY_SLOW=1")
+def test_the_compressors_kc_steady_unbalance_response_in_the_time_domain_equals_rosss():
+    """Acceptance 2 on ROSS's compressor example itself (the modes test's rotor in test_ross.py:
+    its seals left out, two copies of examples/five-pad-lbp.json at nodes 7 and 48 under its
+    weight), 1e-4 kg m at the disk at node 29, 7000 rpm: as the test above, opt-in for its
+    cost (0.3 s simulated in ~60 s of CPU: 448 rotor states; python/benches/ross_compressor_kc.py
+    runs 0.5 s and shows the windows ending at 0.3, 0.4 and 0.5 s agree to 1e-7)."""
+    c = rs.compressor_example()
+    plain = [x for x in c.bearing_elements if type(x) is rs.BearingElement]
+    base = rs.Rotor(c.shaft_elements, c.disk_elements, plain)
+    rpm, me, node = 7000.0, 1e-4, 29
+    exported = tr.rotor(base, rpm)
+    nodes = exported["bearing_nodes"]
+    loads = tr.bearing_loads(exported)
+    b = tiltpad.Bearing.from_file(example("five-pad-lbp.json"))
+    spec = dict(exported, unbalance=[{"node": node, "magnitude": me, "phase_deg": 0.0}])
+    r = tiltpad.simulate(duration=0.3, rotor=spec, bearings={n: b for n in nodes}, model="kc", output_interval=5e-5)
+    el = [tr.bearing_element(b, n, [rpm, 1.01 * rpm], whirl_ratio=1.0, load=loads[n]) for n in nodes]
+    resp = rs.Rotor(c.shaft_elements, c.disk_elements, el).run_unbalance_response(
+        node=node, unbalance_magnitude=me, unbalance_phase=ROSS_PHASE, frequency=[rpm * math.pi / 30.0]).forced_resp[:, 0]
+    for n in (*nodes, node):
+        want = np.array([-resp[6 * n + 1], resp[6 * n]])
+        got = np.array([_one_x(r, f"node{n}_{a}", 10, rpm) for a in "xy"])
+        # The acceptance, 0.5 %; observed 6.2e-5 at the bearings (0.74-0.88 um) and 3.7e-5 at the
+        # disk (1.8-2.0 um): the time domain's tolerance, as on the smaller rotor.
+        rel = np.abs(got - want) / np.abs(want)
+        assert np.all(rel < 5e-3), (n, got, want, rel)
 
 
 def _ross_runup(shaft, disk, b, loads, profile, me, dt, rpm_coefficients):
