@@ -4,6 +4,7 @@ third acceptance; python/tests/test_ross_machine.py checks a window of it).
 
     python python/benches/ross_runup.py [--duration 0.6] [--from-rpm 3000] [--to-rpm 6000]
                                         [--steps 4e-5,2e-5,1e-5] [--unbalance 1e-3]
+                                        [--rotor small|compressor]
 
 The rotor of test_ross_machine.py (ROSS elements: a 1 m steel shaft of six elements, 101.6 mm,
 a 0.5 m disk at node 3, 210.3 kg) on two copies of examples/five-pad-lbp.json at nodes 0 and 6,
@@ -12,6 +13,9 @@ equilibrium. Prints, for tiltpad's core: process CPU time, real-time factor, eva
 solving both bearings' 10 pads) and Jacobians; for ROSS at each step: CPU time, the bearings'
 evaluations, and the largest difference from tiltpad's orbit at the journals and the disk over
 each node's peak; and the disk's peak 1x amplitude (per revolution) and its speed on both sides.
+
+``--rotor compressor``: ROSS's compressor example instead (its seals left out, as in
+test_ross.py's modes test), bearings at nodes 7 and 48, the unbalance at the disk at node 29.
 """
 
 import argparse
@@ -40,6 +44,12 @@ def machine_rotor():
     return shaft, disk, base
 
 
+def compressor_rotor():
+    c = rs.compressor_example()
+    plain = [x for x in c.bearing_elements if type(x) is rs.BearingElement]
+    return c.shaft_elements, c.disk_elements, rs.Rotor(c.shaft_elements, c.disk_elements, plain)
+
+
 def one_x_per_revolution(time_, angle, x):
     """(speed index, 1x amplitude) of x over each whole revolution."""
     rev = np.floor(angle / (2 * math.pi)).astype(int)
@@ -61,10 +71,17 @@ def main():
     p.add_argument("--to-rpm", type=float, default=6000.0)
     p.add_argument("--steps", default="4e-5,2e-5,1e-5")
     p.add_argument("--unbalance", type=float, default=1e-3)
+    p.add_argument("--rotor", choices=("small", "compressor"), default="small")
     a = p.parse_args()
+    global NODES, DISK
+    if a.rotor == "compressor":
+        NODES, DISK = (7, 48), 29
+        shaft, disk, base = compressor_rotor()
+    else:
+        shaft, disk, base = machine_rotor()
     profile = [(0.0, a.from_rpm), (a.duration, a.to_rpm)]
-    shaft, disk, base = machine_rotor()
     exported = tr.rotor(base)
+    assert exported["bearing_nodes"] == list(NODES)
     loads = tr.bearing_loads(exported)
     b = tiltpad.Bearing.from_file(REPO / "examples" / "five-pad-lbp.json")
     spec = dict(exported, unbalance=[{"node": DISK, "magnitude": a.unbalance, "phase_deg": 0.0}])
@@ -74,7 +91,7 @@ def main():
     c0 = time.process_time()
     r = sim.run(a.duration, 2e-5)
     cpu = time.process_time() - c0
-    print(f"tiltpad core: {a.duration} s simulated ({a.from_rpm:.0f} -> {a.to_rpm:.0f} rpm, unbalance "
+    print(f"tiltpad core ({a.rotor} rotor): {a.duration} s simulated ({a.from_rpm:.0f} -> {a.to_rpm:.0f} rpm, unbalance "
           f"{a.unbalance} kg m at node {DISK}) in {cpu:.2f} s CPU: real-time factor {a.duration / cpu:.3f}, "
           f"{sim.evaluations} evaluations")
     speed = lambda tt: tr.speed_at(profile, tt)
