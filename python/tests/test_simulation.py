@@ -233,3 +233,17 @@ def test_a_symmetric_rotor_of_matrices_on_two_bearings_moves_as_the_jeffcott_rot
             assert np.max(np.abs(m[f"node{node}_{axis}"] - j[axis])) < 2e-7 * cp
     assert np.max(np.abs(m["b2_fx"] - j["fx"])) < 0.5
     assert np.max(np.abs(m["node0_x"] - m["node2_x"])) < 1e-14 * cp
+    # Pad quantities per bearing: the same columns as the one-bearing run's, the two bearings
+    # alike; without a node the call says which nodes there are.
+    assert m.bearing_nodes == [0, 2] and j.bearing_nodes == []
+    for q in ("tilt", "tilt_rate", "pivot"):
+        assert m.pads(q, bearing=2).shape == j.pads(q).shape == (len(j), b.pad_count)
+    assert np.array_equal(m.pads("tilt", bearing=2)[:, 4], m["b2_pad5_tilt"])
+    assert np.array_equal(j.tilt, j.pads("tilt"))
+    # Observed 2.5e-8 Cp/Rpiv in Rust (tests/several_bearings.rs), asserted 2e-7 Cp/Rpiv there;
+    # Cp/R here (the package has no pivot radius; R < Rpiv, so a little looser).
+    assert np.max(np.abs(m.pads("tilt", bearing=0) - j.tilt)) < 2e-7 * cp / b.radius
+    with pytest.raises(ValueError, match=r"nodes \[0, 2\]"):
+        m.tilt
+    with pytest.raises(ValueError, match="bearing=1"):
+        m.pads("tilt", bearing=1)

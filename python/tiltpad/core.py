@@ -492,7 +492,7 @@ class SimulationResult:
     """Rows of a simulation, the columns of ``tiltpad simulate``'s CSV as numpy arrays.
 
     ``result["x"]`` or ``result.x`` is one column; ``result.tilt``, ``result.tilt_rate`` and
-    ``result.pivot`` are (rows, n_pads); ``result.disk`` (rows, 4) for a Jeffcott rotor (else
+    ``result.pivot`` are (rows, n_pads) (with several bearings ``result.pads("tilt", bearing=NODE)``); ``result.disk`` (rows, 4) for a Jeffcott rotor (else
     None); ``result.data`` all columns (rows, n_columns) in the order of ``result.columns``.
     """
 
@@ -516,11 +516,44 @@ class SimulationResult:
         if name in index:
             return self.data[:, index[name]]
         if name in ("tilt", "tilt_rate", "pivot"):
-            suffix = {"tilt": "_tilt", "tilt_rate": "_tilt_rate", "pivot": "_pivot"}[name]
-            return np.stack([self[f"pad{k}{suffix}"] for k in range(1, self.pad_count + 1)], axis=1)
+            return self.pads(name)
         if name == "disk":
             return self.data[:, [index[c] for c in ("disk_x", "disk_y", "disk_vx", "disk_vy")]] if "disk_x" in index else None
         raise AttributeError(f"no column {name!r}; columns: {', '.join(self.columns)}")
+
+    @property
+    def bearing_nodes(self) -> list[int]:
+        """The nodes of the bearings of a rotor of matrices on several bearings (their columns are
+        prefixed ``bNODE_``), in order; empty for one bearing."""
+        nodes = {int(c[1:].split("_", 1)[0]) for c in self.columns if c.startswith("b") and c.endswith("_fx")
+                 and c[1:].split("_", 1)[0].isdigit()}
+        return sorted(nodes)
+
+    def pads(self, quantity: str = "tilt", bearing: int | None = None) -> np.ndarray:
+        """(rows, n_pads) of a pad quantity, ``"tilt"``, ``"tilt_rate"`` or ``"pivot"``: of the
+        bearing, or with several bearings of the one at node ``bearing`` (columns
+        ``bNODE_padP_QUANTITY``). ``result.tilt`` is ``result.pads("tilt")``."""
+        if quantity not in ("tilt", "tilt_rate", "pivot"):
+            raise ValueError(f"quantity {quantity!r}: one of 'tilt', 'tilt_rate', 'pivot'")
+        nodes = self.bearing_nodes
+        if bearing is None:
+            if nodes:
+                raise ValueError(f"this run has bearings at nodes {nodes}: name one, "
+                                 f"result.pads({quantity!r}, bearing={nodes[0]})")
+            prefix = ""
+        elif bearing in nodes:
+            prefix = f"b{bearing}_"
+        else:
+            raise ValueError(f"bearing={bearing!r}: this run's bearings are at nodes {nodes}" if nodes
+                             else f"bearing={bearing!r}: this run has one bearing (leave bearing out)")
+        columns = []
+        while f"{prefix}pad{len(columns) + 1}_{quantity}" in self._index:
+            columns.append(f"{prefix}pad{len(columns) + 1}_{quantity}")
+        if not columns:
+            # A model without the quantity (the synchronous model has no pad states).
+            raise AttributeError(f"no {quantity} columns in this run (model without pad states?); "
+                                 f"columns: {', '.join(self.columns)}")
+        return np.stack([self[c] for c in columns], axis=1)
 
     def __len__(self) -> int:
         return self.data.shape[0]
