@@ -82,15 +82,7 @@ fn benches(c: &mut Criterion) {
     // With the pads' deformation and the journal's and shell's growth too (steel, clearances at
     // 20 °C): the bound is 10 × the isothermal case.
     let mut deformed_bearing = tehd_bearing.clone();
-    deformed_bearing.thermal.as_mut().unwrap().deformation = Some(tiltpad::lubricant::Deformation {
-        elastic_modulus: 2.07e11,
-        poisson_ratio: 0.3,
-        pad_expansion: 1.17e-5,
-        journal_expansion: 1.17e-5,
-        shell_expansion: 1.17e-5,
-        reference_temperature: 20.0,
-        shell_temperature: 45.0,
-    });
+    deformed_bearing.thermal.as_mut().unwrap().deformation = Some(tiltpad::lubricant::Deformation::steel(45.0));
     let mut deformed = BearingModel::new(deformed_bearing);
     c.bench_function(
         "TEHD (conduction + deformation) equilibrium + 30-frequency sweep, 5-pad LBP 7000 rpm, 40x20",

@@ -485,25 +485,40 @@ impl ThermalConfig {
             Some(v) if v.is_finite() && (lo..=hi).contains(&v) => Ok(v),
             Some(v) => Err(InputError::new(name, v, allowed)),
         };
-        let expansion = |name: &str, v: Option<f64>| {
-            in_range(name, v, 1.17e-5, 0.0, 1e-4, "[0, 1e-4] 1/K (steel ≈ 1.17e-5, babbitt ≈ 2.3e-5)")
+        let steel = crate::lubricant::Deformation::steel(surroundings);
+        let expansion = |name: &str, v: Option<f64>, default: f64| {
+            in_range(name, v, default, 0.0, 1e-4, "[0, 1e-4] 1/K (steel ≈ 1.17e-5, babbitt ≈ 2.3e-5)")
         };
         let elastic_modulus = in_range(
             "thermal.pad_elastic_modulus",
             self.pad_elastic_modulus,
-            2.07e11,
+            steel.elastic_modulus,
             1e9,
             1e12,
             "[1e9, 1e12] Pa (steel ≈ 2.07e11)",
         )?;
-        let poisson_ratio = in_range("thermal.pad_poisson_ratio", self.pad_poisson_ratio, 0.3, 0.0, 0.49, "[0, 0.49]")?;
-        let pad_expansion = expansion("thermal.pad_expansion", self.pad_expansion)?;
-        let journal_expansion = expansion("thermal.journal_expansion", self.journal_expansion)?;
-        let shell_expansion = expansion("thermal.shell_expansion", self.shell_expansion)?;
-        let reference_temperature =
-            in_range("thermal.reference_temperature", self.reference_temperature, 20.0, -50.0, 100.0, "[-50, 100] °C")?;
-        let shell_temperature =
-            in_range("thermal.shell_temperature", self.shell_temperature, surroundings, -20.0, 200.0, "[-20, 200] °C")?;
+        let poisson_ratio =
+            in_range("thermal.pad_poisson_ratio", self.pad_poisson_ratio, steel.poisson_ratio, 0.0, 0.49, "[0, 0.49]")?;
+        let pad_expansion = expansion("thermal.pad_expansion", self.pad_expansion, steel.pad_expansion)?;
+        let journal_expansion =
+            expansion("thermal.journal_expansion", self.journal_expansion, steel.journal_expansion)?;
+        let shell_expansion = expansion("thermal.shell_expansion", self.shell_expansion, steel.shell_expansion)?;
+        let reference_temperature = in_range(
+            "thermal.reference_temperature",
+            self.reference_temperature,
+            steel.reference_temperature,
+            -50.0,
+            100.0,
+            "[-50, 100] °C",
+        )?;
+        let shell_temperature = in_range(
+            "thermal.shell_temperature",
+            self.shell_temperature,
+            steel.shell_temperature,
+            -20.0,
+            200.0,
+            "[-20, 200] °C",
+        )?;
         if !(pad_thickness > 0.0) {
             return Err(InputError::new(
                 "pad_thickness",

@@ -159,6 +159,22 @@ pub struct Deformation {
     pub shell_temperature: f64,
 }
 
+impl Deformation {
+    /// Steel pads, journal and shell (E 2.07e11 Pa, ν 0.3, α 1.17e-5 1/K), clearances given at
+    /// 20 °C, the shell at `shell_temperature` [°C]: the `"thermal"` section's defaults.
+    pub const fn steel(shell_temperature: f64) -> Deformation {
+        Deformation {
+            elastic_modulus: 2.07e11,
+            poisson_ratio: 0.3,
+            pad_expansion: 1.17e-5,
+            journal_expansion: 1.17e-5,
+            shell_expansion: 1.17e-5,
+            reference_temperature: 20.0,
+            shell_temperature,
+        }
+    }
+}
+
 /// Heat conduction across the film into the pads and the journal, and out of the pads' backs
 /// and sides by convection (see [`crate::thermal`]'s conduction model).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -14,15 +14,7 @@ use tiltpad::thermal::deformation::{
 };
 use tiltpad::*;
 
-const STEEL: Deformation = Deformation {
-    elastic_modulus: 2.07e11,
-    poisson_ratio: 0.3,
-    pad_expansion: 1.17e-5,
-    journal_expansion: 1.17e-5,
-    shell_expansion: 1.17e-5,
-    reference_temperature: 20.0,
-    shell_temperature: 20.0,
-};
+const STEEL: Deformation = Deformation::steel(20.0);
 
 /// `n` + 1 equally spaced angles from −`lead` to `trail`.
 fn arc(lead: f64, trail: f64, n: usize) -> Vec<f64> {
