@@ -350,9 +350,11 @@ impl System {
     /// How far every bearing's film is from the limit at which a run stops [m]: the smallest of
     /// each bearing's minimum film less its limit (the film-collapse event watches all of them).
     pub fn film_margin(&mut self, omega: f64, y: &[f64]) -> f64 {
-        let first = self.min_film_of(omega, y) - self.min_film;
-        let limits: Vec<f64> = self.others.iter().map(|o| o.min_film).collect();
-        self.other_min_films(omega, y).iter().zip(limits).fold(first, |m, (f, limit)| m.min(f - limit))
+        let mut margin = self.min_film_of(omega, y) - self.min_film;
+        for (o, v) in self.others.iter_mut().zip(&self.layout.others) {
+            margin = margin.min(o.bearing.min_film(v, omega, &journal_at(v.journal, y), y) - o.min_film);
+        }
+        margin
     }
 
     /// Each pad's flows and power at the state `y` with the condensed rates `rates`.
